@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(duet VERSION 0.1.0 LANGUAGES C CXX)
+
+# duet: QP-based inverse kinematics for precise bimanual manipulation, in MuJoCo.
+#
+# Targets
+#   duet::core  controller, robot model, rigid-body algorithms, QP solver (Eigen + urdfdom only)
+#   duet::sim   the MuJoCo plant, actuator model, renderer (MuJoCo, OSMesa)
+#   duet        the command-line program
+# The target graph enforces SPEC's layering: core never links MuJoCo.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DUET_BUILD_TESTS "Build the GoogleTest suite and CTest tests" ON)
+option(DUET_BUILD_BENCHMARKS "Build the Google Benchmark binary" ON)
+option(DUET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(mujoco REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(PNG REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(duet_warnings INTERFACE)
+target_compile_options(duet_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(DUET_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# where the program finds the repository's models and scenarios when run from the build tree
+set(DUET_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(app)
+
+if(DUET_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# install / export: find_package(duet) gives duet::core and duet::sim
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/duet/models)
+install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/duet/scenarios)
+install(EXPORT duetTargets NAMESPACE duet:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/duet)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/duetConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/duetConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/duet)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/duetConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/duetConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/duetConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/duet)

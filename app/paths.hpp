@@ -1,0 +1,14 @@
+#pragma once
+// Where duet finds its own files (models/, scenarios/): $DUET_DATA_DIR if set, else the source tree
+// it was built from, else the installed share/duet.
+
+#include <filesystem>
+#include <string>
+
+namespace duet::app {
+
+// The absolute path of `relative` (e.g. "models/duet.urdf") inside duet's data folder. A path that
+// exists as given (absolute, or relative to the working directory) is returned unchanged.
+std::filesystem::path data_path(const std::string& relative);
+
+}  // namespace duet::app
