@@ -1,0 +1,204 @@
+#pragma once
+// Acceleration-level QP inverse kinematics with bimanual inequality constraints (the paper's
+// Fig. 3(b), Sections II and IV; SPEC §2). One call of step() is one control cycle:
+//
+//   given the reference state (q_ref, q̇_ref, q̈_ref,pre) — the IK is open-loop on it — and the
+//   desired hand poses x_des, ẋ_des:
+//
+//   ẍ_cmd = K (x_des − x_ref,pre) + D (ẋ_des − ẋ_ref,pre)        (26)/(28), per hand, 6-D in W:
+//            pose error [p_des − p_ref; log(R_des R_refᵀ)]
+//   x_des,secondary = x_des,primary ∘ T  when bimanual is on      (27), T from d*_spring
+//
+//   minimize over q̈ ∈ Rⁿ   ‖J q̈ + J̇q̇ − ẍ_cmd,bi‖²_W1             (29), J = [J_A; J_B] 12×n
+//                          + ‖q̈ − q̈_ref,pre‖²_W2                  (30)
+//                          + ‖q̈ − q̈_posture‖²_W3                  (duet: null-space posture, W3 = 0 off)
+//   subject to  joint limits (32)-(33) (+ look-ahead)             as simple bounds on q̈
+//               τ_low(q̇) − h ≤ M q̈ ≤ τ_high(q̇) − h               (34)-(35)
+//               d-band damper (+ look-ahead) on G(X − Y) q̈       (21)-(25), `constrained` mode only
+//
+//   if infeasible: the same QP with slack s on the bimanual rows, ρ‖s‖² added (least violation);
+//   if that fails too: hold, q̈ = −hold_damping q̇_ref. The cycle never throws and never emits NaN.
+//
+//   integrate: q̇_ref += q̈Δt;  q_ref += q̇_ref,old Δt + ½q̈Δt²
+//
+// The cycle allocates nothing once constructed (test CycleDoesNotAllocate).
+
+#include <chrono>
+#include <numbers>
+#include <optional>
+#include <string>
+
+#include "duet/ik/constraints.hpp"
+#include "duet/ik/relative_pose.hpp"
+#include "duet/qp.hpp"
+#include "duet/robot_model.hpp"
+#include "duet/types.hpp"
+
+namespace duet::ik {
+
+inline constexpr double kDeg2 = 2.0 * std::numbers::pi / 180.0;  // Table II: Δd_o = 2°
+
+enum class Mode {
+  Task,         // no bimanual rows: the objective alone keeps the relative pose
+  Constrained,  // bimanual rows (21)-(22)
+};
+enum class DriftMethod {
+  Analytic,   // (Ẋ − Ẏ)q̇ from the hands' classical biases
+  Numerical,  // central difference along q̇ (the paper's way), two more kinematics passes
+};
+std::string_view to_string(Mode m);
+
+struct IKSettings {
+  double dt = 1e-3;  // s
+  Mode mode = Mode::Constrained;
+  bool bimanual = true;  // secondary target = primary ∘ T (27); off: each hand has its own target
+  std::string frame_primary = "r_ee", frame_secondary = "l_ee";
+
+  // PD task law (26)/(28), per hand [position; orientation]; not published: docs/controller.md
+  Vector6d K = (Vector6d() << 400, 400, 400, 400, 400, 400).finished();  // 1/s²
+  Vector6d D = (Vector6d() << 40, 40, 40, 40, 40, 40).finished();        // 1/s
+  // task weights W1 (29) per hand and axis, W2 (30) per joint (scalar for all)
+  Vector6d W1_primary = (Vector6d() << 1, 1, 1, 0.1, 0.1, 0.1).finished();
+  Vector6d W1_secondary = (Vector6d() << 1, 1, 1, 0.1, 0.1, 0.1).finished();
+  double W2 = 1e-4;
+  // null-space posture (duet's addition, 0 = the paper literally): q̈_posture = Kp(q_home − q) − Kd q̇
+  double W3 = 1e-4, posture_kp = 25.0, posture_kd = 10.0;
+
+  // bimanual constraint (3)-(6), (21)-(25); Table II
+  double omega_n = 20.0, xi = 1.0;
+  Vector6d delta_d = (Vector6d() << 0.015, 0.015, 0.015, kDeg2, kDeg2, kDeg2).finished();
+  Vector6d spring_f = Vector6d::Zero();           // N, N·m
+  Vector6d spring_k = Vector6d::Constant(1e3);    // N/m, N·m/rad; > 0
+  // the fixed relative transform T = X_AB* (d*_p = its translation, R* its rotation); when empty
+  // reset() captures the relative pose of q0
+  std::optional<Isometry3d> relative_target;
+  bool exact_orientation_map = true;  // rows diag(I, J_l⁻¹R*ᵀ)(X − Y); false: (19)'s small-angle form
+  DriftMethod drift = DriftMethod::Analytic;
+  bool lookahead = true;              // discrete-time rows (docs/controller.md)
+  Vector6d band_margin = Vector6d::Constant(1e-6);  // [NUMERIC] m, rad
+
+  // joint limits (32)-(33)
+  double joint_omega_n = 20.0, joint_xi = 1.0;
+  // T-N (34)-(35)
+  bool torque_speed = true;
+  bool torque_include_h = true;  // false: the paper's literal I q̈
+  double tn_knee = 0.5;          // c of the T-N curve, every joint
+
+  // infeasibility
+  double slack_weight = 1e6;   // ρ: [NUMERIC] large against W1 ~ 1, small enough for the Cholesky
+  double hold_damping = 20.0;  // 1/s
+  qp::Settings qp;
+};
+
+// Desired poses of both hands (Fig. 3(a)); the secondary's are ignored when bimanual is on.
+struct HandTargets {
+  Isometry3d X_des_primary = Isometry3d::Identity();
+  Vector6d V_des_primary = Vector6d::Zero();  // [v; ω] in W
+  Isometry3d X_des_secondary = Isometry3d::Identity();
+  Vector6d V_des_secondary = Vector6d::Zero();
+};
+
+enum class CycleOutcome {
+  Solved,   // the QP was optimal
+  Relaxed,  // infeasible; the slack QP was optimal (bimanual rows violated by at most max_slack)
+  Held,     // both failed: q̈ = −hold_damping q̇_ref
+};
+std::string_view to_string(CycleOutcome o);
+
+struct CycleReport {
+  CycleOutcome outcome = CycleOutcome::Solved;
+  qp::Status status = qp::Status::Invalid;          // of the first QP
+  qp::Status relaxed_status = qp::Status::Invalid;  // of the slack QP when it ran
+  int iterations = 0;      // total over the solves of this cycle
+  int active_rows = 0;     // of the QP that gave q̈
+  int active_bounds = 0;
+  double max_slack = 0.0;  // ‖s‖∞ of the slack QP
+  int lookahead_conflicts = 0;
+  double solve_time_us = 0.0;  // the QP solve(s), steady_clock
+  double cycle_time_us = 0.0;  // the whole step()
+  // the reference relative pose and its band at the start of the cycle (FK of q_ref)
+  Vector6d d = Vector6d::Zero(), d_low = Vector6d::Zero(), d_high = Vector6d::Zero();
+  Vector6d margin = Vector6d::Zero();  // min(d − d_low, d_high − d), negative outside
+};
+
+class BimanualIK {
+ public:
+  // Throws InputError for unknown frames or inconsistent settings.
+  BimanualIK(const RobotModel& model, const IKSettings& settings);
+
+  // Reference = q0 at rest; q0 is also the posture of the null-space task. Captures T when the
+  // settings give none.
+  void reset(const Eigen::Ref<const VectorXd>& q0);
+  // Between cycles; the reference state is kept (no jump). Throws InputError for bad values.
+  void set_settings(const IKSettings& settings);
+  const IKSettings& settings() const { return settings_; }
+  void set_mode(Mode m) { settings_.mode = m; }
+  void set_bimanual(bool on) { settings_.bimanual = on; }
+  void set_tolerance(const Vector6d& delta_d);
+  void set_spring(const Vector6d& f, const Vector6d& k);
+  void set_relative_target(const Isometry3d& T_AB);
+  void capture_relative_target();  // T = the current reference relative pose
+
+  // One control cycle. Never throws; allocates nothing.
+  const CycleReport& step(const HandTargets& desired);
+  const CycleReport& report() const { return report_; }
+
+  const VectorXd& q_ref() const { return q_ref_; }
+  const VectorXd& qd_ref() const { return qd_ref_; }
+  const VectorXd& qdd_ref() const { return qdd_ref_; }  // the last q̈ (q̈_ref,pre of the next cycle)
+  // the reference relative pose of the current q_ref (updated by step() after integrating)
+  const Vector6d& d() const { return d_; }
+  Vector6d d_low() const { return bimanual_rows_.d_low(); }
+  Vector6d d_high() const { return bimanual_rows_.d_high(); }
+  Vector6d margin() const;
+  const Isometry3d& relative_target() const { return T_AB_; }
+  Isometry3d relative_target_spring() const;  // T with the spring shift, the one (27) uses
+  // hand poses of the current reference
+  const Isometry3d& X_ref_primary() const { return X_ref_A_; }
+  const Isometry3d& X_ref_secondary() const { return X_ref_B_; }
+  // the secondary target the last cycle used
+  const Isometry3d& X_des_secondary_used() const { return X_des_B_used_; }
+  const qp::Problem& problem() const { return problem_; }  // the last QP (for --dump-qp)
+  const RobotModel& model() const { return model_; }
+
+ private:
+  void validate(const IKSettings& s) const;
+  void apply_settings();
+  void update_relative_pose();  // FK of the reference → kin_, d_, X_ref_*
+  void build_objective(const HandTargets& desired);
+  void build_constraints();
+  bool finite_qdd() const;
+
+  const RobotModel& model_;
+  IKSettings settings_;
+  int n_;
+  int frame_A_, frame_B_;
+  RobotData data_;
+  RobotData scratch_;  // numerical drift
+  RelativePoseKinematics kin_, kin_scratch_;
+  VectorXd q_scratch_;
+  JointLimitBounds joint_limits_;
+  TorqueSpeedRows torque_speed_;
+  BimanualRows bimanual_rows_;
+  Isometry3d T_AB_ = Isometry3d::Identity();
+  bool have_T_ = false;
+
+  // reference state
+  VectorXd q_ref_, qd_ref_, qdd_ref_, q_home_;
+  Vector6d d_ = Vector6d::Zero();
+  Isometry3d X_ref_A_ = Isometry3d::Identity(), X_ref_B_ = Isometry3d::Identity();
+  Isometry3d X_des_B_used_ = Isometry3d::Identity();
+
+  // objective scratch
+  Eigen::Matrix<double, 12, Eigen::Dynamic> J_;
+  Eigen::Matrix<double, 12, Eigen::Dynamic> WJ_;
+  Eigen::Matrix<double, 12, 1> rhs_, w1_;
+  VectorXd qdd_posture_;
+
+  // QPs: rows [bimanual 6; T-N n]; the relaxed one has variables [q̈; s]
+  qp::Problem problem_, relaxed_;
+  qp::Solver solver_, relaxed_solver_;
+  CycleReport report_;
+};
+
+}  // namespace duet::ik

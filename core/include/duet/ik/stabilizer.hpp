@@ -1,0 +1,49 @@
+#pragma once
+// Torque-based stabilizer (the paper's Fig. 3(c)): turns the IK's joint reference into torques from
+// the measured state. Replaceable: the run loop holds a Stabilizer&.
+//
+//   InverseDynamicsStabilizer:
+//     τ = M(q) (q̈_ref + K_p (q_ref − q) + K_d (q̇_ref − q̇)) + h(q, q̇),   q, q̇ measured,
+//     saturated by the T-N curve at the measured q̇:  τ_low(q̇) ≤ τ ≤ τ_high(q̇).
+
+#include "duet/robot_model.hpp"
+#include "duet/types.hpp"
+
+namespace duet::ik {
+
+class Stabilizer {
+ public:
+  virtual ~Stabilizer() = default;
+  // Writes τ (n). Never throws, allocates nothing once constructed.
+  virtual void compute(const Eigen::Ref<const VectorXd>& q_ref, const Eigen::Ref<const VectorXd>& qd_ref,
+                       const Eigen::Ref<const VectorXd>& qdd_ref, const Eigen::Ref<const VectorXd>& q,
+                       const Eigen::Ref<const VectorXd>& qd, Eigen::Ref<VectorXd> tau) = 0;
+};
+
+struct StabilizerGains {
+  VectorXd Kp;  // 1/s², per joint
+  VectorXd Kd;  // 1/s, per joint
+  // the same gains on every joint (critically damped at natural frequency omega: Kp = ω², Kd = 2ω)
+  static StabilizerGains uniform(int n, double omega);
+};
+
+class InverseDynamicsStabilizer final : public Stabilizer {
+ public:
+  // tau_max, qd_max from the model; knee c of the T-N curve for every joint
+  InverseDynamicsStabilizer(const RobotModel& model, const StabilizerGains& gains, double tn_knee = 0.5);
+  void compute(const Eigen::Ref<const VectorXd>& q_ref, const Eigen::Ref<const VectorXd>& qd_ref,
+               const Eigen::Ref<const VectorXd>& qdd_ref, const Eigen::Ref<const VectorXd>& q,
+               const Eigen::Ref<const VectorXd>& qd, Eigen::Ref<VectorXd> tau) override;
+  void set_gains(const StabilizerGains& gains);
+  const StabilizerGains& gains() const { return gains_; }
+  bool saturated() const { return saturated_; }  // the last compute() hit the T-N curve
+
+ private:
+  const RobotModel& model_;
+  RobotData data_;
+  StabilizerGains gains_;
+  VectorXd c_, a_, tau_low_, tau_high_;
+  bool saturated_ = false;
+};
+
+}  // namespace duet::ik

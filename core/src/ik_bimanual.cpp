@@ -1,0 +1,348 @@
+#include <algorithm>
+#include <cmath>
+
+#include "duet/error.hpp"
+#include "duet/ik/bimanual_ik.hpp"
+#include "duet/so3.hpp"
+
+namespace duet::ik {
+
+std::string_view to_string(Mode m) { return m == Mode::Task ? "task" : "constrained"; }
+
+std::string_view to_string(CycleOutcome o) {
+  switch (o) {
+    case CycleOutcome::Solved: return "solved";
+    case CycleOutcome::Relaxed: return "relaxed";
+    case CycleOutcome::Held: return "held";
+  }
+  return "held";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double micros(Clock::duration d) { return std::chrono::duration<double, std::micro>(d).count(); }
+
+// pose error on SE(3) in W: [p_des − p; log(R_des Rᵀ)]
+Vector6d pose_error(const Isometry3d& X_des, const Isometry3d& X) {
+  Vector6d e;
+  e.head<3>() = X_des.translation() - X.translation();
+  e.tail<3>() = so3::log(X_des.linear() * X.linear().transpose());
+  return e;
+}
+
+}  // namespace
+
+BimanualIK::BimanualIK(const RobotModel& model, const IKSettings& settings)
+    : model_(model),
+      settings_(settings),
+      n_(model.nv()),
+      frame_A_(model.frame_id(settings.frame_primary)),
+      frame_B_(model.frame_id(settings.frame_secondary)),
+      data_(model),
+      scratch_(model),
+      kin_(model, frame_A_, frame_B_),
+      kin_scratch_(model, frame_A_, frame_B_),
+      q_scratch_(VectorXd::Zero(model.nv())),
+      joint_limits_(model.q_low(), model.q_high()),
+      torque_speed_(model.tau_max(), model.qd_max(), VectorXd::Constant(model.nv(), settings.tn_knee)),
+      bimanual_rows_(model.nv()),
+      problem_(model.nv(), 6 + model.nv()),
+      relaxed_(model.nv() + 6, 6 + model.nv()),
+      solver_(model.nv(), 6 + model.nv()),
+      relaxed_solver_(model.nv() + 6, 6 + model.nv()) {
+  validate(settings_);
+  J_.setZero(12, n_);
+  WJ_.setZero(12, n_);
+  rhs_.setZero();
+  w1_.setZero();
+  qdd_posture_.setZero(n_);
+  q_ref_.setZero(n_);
+  qd_ref_.setZero(n_);
+  qdd_ref_.setZero(n_);
+  q_home_.setZero(n_);
+  // the relaxed problem's constant parts: slack columns I on the bimanual rows, free slack bounds
+  relaxed_.C.setZero();
+  relaxed_.C.block(0, n_, 6, 6).setIdentity();
+  apply_settings();
+  // a valid state before the first reset(): mid-range of the joint limits
+  reset(0.5 * (model.q_low() + model.q_high()));
+}
+
+void BimanualIK::validate(const IKSettings& s) const {
+  const char* where = "ik settings";
+  auto require = [&](bool ok, const char* key, const char* what) {
+    if (!ok) throw InputError(where, key, what);
+  };
+  require(s.dt > 0.0, "dt", "must be > 0");
+  require(s.omega_n > 0.0 && s.xi > 0.0, "omega_n/xi", "must be > 0");
+  require(s.joint_omega_n > 0.0 && s.joint_xi > 0.0, "joint_omega_n/joint_xi", "must be > 0");
+  require(s.omega_n * s.dt < 1.0 && s.joint_omega_n * s.dt < 1.0, "omega_n",
+          "omega_n dt must be < 1 (the paper: omega_n at most 1/10 of the sampling rate)");
+  require((s.band_margin.array() >= 0.0).all(), "band_margin", "must be >= 0");
+  require((s.delta_d.array() > 2.0 * s.band_margin.array()).all(), "delta_d", "must be > 2 band_margin on every axis");
+  require((s.spring_k.array() > 0.0).all(), "spring_k", "must be > 0 on every axis");
+  require(s.spring_f.allFinite(), "spring_f", "must be finite");
+  require((s.K.array() >= 0.0).all() && (s.D.array() >= 0.0).all(), "K/D", "must be >= 0");
+  require((s.W1_primary.array() >= 0.0).all() && (s.W1_secondary.array() >= 0.0).all(), "W1", "must be >= 0");
+  require(s.W2 >= 0.0 && s.W3 >= 0.0 && s.W2 + s.W3 > 0.0, "W2/W3", "must be >= 0 with W2 + W3 > 0 (H positive definite)");
+  require(s.slack_weight > 0.0, "slack_weight", "must be > 0");
+  require(s.hold_damping >= 0.0, "hold_damping", "must be >= 0");
+  require(s.tn_knee >= 0.0 && s.tn_knee < 1.0, "tn_knee", "must be in [0, 1)");
+  require(s.frame_primary == settings_.frame_primary && s.frame_secondary == settings_.frame_secondary, "frames",
+          "the hand frames are fixed at construction");
+}
+
+void BimanualIK::apply_settings() {
+  const IKSettings& s = settings_;
+  joint_limits_.omega_n = s.joint_omega_n;
+  joint_limits_.xi = s.joint_xi;
+  joint_limits_.lookahead = s.lookahead;
+  joint_limits_.dt = s.dt;
+  torque_speed_.include_h = s.torque_include_h;
+  bimanual_rows_.omega_n = s.omega_n;
+  bimanual_rows_.xi = s.xi;
+  bimanual_rows_.delta_d = s.delta_d;
+  bimanual_rows_.spring_f = s.spring_f;
+  bimanual_rows_.spring_k = s.spring_k;
+  bimanual_rows_.lookahead = s.lookahead;
+  bimanual_rows_.dt = s.dt;
+  bimanual_rows_.margin = s.band_margin;
+  kin_.exact_orientation_map = s.exact_orientation_map;
+  kin_scratch_.exact_orientation_map = s.exact_orientation_map;
+  solver_.settings = s.qp;
+  relaxed_solver_.settings = s.qp;
+  relaxed_.H.setZero();
+  relaxed_.H.block(n_, n_, 6, 6).diagonal().setConstant(s.slack_weight);
+  relaxed_.g.setZero();
+  if (s.relative_target) {
+    T_AB_ = *s.relative_target;
+    have_T_ = true;
+  }
+  kin_.set_R_star(T_AB_.linear());
+  kin_scratch_.set_R_star(T_AB_.linear());
+  bimanual_rows_.d_star.head<3>() = T_AB_.translation();
+  bimanual_rows_.d_star.tail<3>().setZero();
+}
+
+void BimanualIK::set_settings(const IKSettings& settings) {
+  validate(settings);
+  const bool knee_changed = settings.tn_knee != settings_.tn_knee;
+  settings_ = settings;
+  if (knee_changed)
+    torque_speed_ = TorqueSpeedRows(model_.tau_max(), model_.qd_max(), VectorXd::Constant(n_, settings.tn_knee));
+  apply_settings();
+  update_relative_pose();
+}
+
+void BimanualIK::set_tolerance(const Vector6d& delta_d) {
+  IKSettings s = settings_;
+  s.delta_d = delta_d;
+  set_settings(s);
+}
+
+void BimanualIK::set_spring(const Vector6d& f, const Vector6d& k) {
+  IKSettings s = settings_;
+  s.spring_f = f;
+  s.spring_k = k;
+  set_settings(s);
+}
+
+void BimanualIK::set_relative_target(const Isometry3d& T_AB) {
+  IKSettings s = settings_;
+  s.relative_target = T_AB;
+  set_settings(s);
+}
+
+void BimanualIK::capture_relative_target() { set_relative_target(X_ref_A_.inverse() * X_ref_B_); }
+
+Isometry3d BimanualIK::relative_target_spring() const {
+  // (23) on SE(3): d*_p + f_p ⊘ k_p and R* exp(f_o ⊘ k_o), so that d_o = f_o ⊘ k_o at the target
+  const Vector6d shift = settings_.spring_f.cwiseQuotient(settings_.spring_k);
+  Isometry3d T = T_AB_;
+  T.translation() += shift.head<3>();
+  T.linear() = T_AB_.linear() * so3::exp(shift.tail<3>());
+  return T;
+}
+
+void BimanualIK::reset(const Eigen::Ref<const VectorXd>& q0) {
+  if (q0.size() != n_) throw InputError("ik reset", "q0", "needs one value per QP joint");
+  if (!q0.allFinite()) throw InputError("ik reset", "q0", "must be finite");
+  q_ref_ = q0;
+  qd_ref_.setZero();
+  qdd_ref_.setZero();
+  q_home_ = q0;
+  solver_.reset();
+  relaxed_solver_.reset();
+  update_relative_pose();
+  if (!settings_.relative_target) {
+    T_AB_ = X_ref_A_.inverse() * X_ref_B_;
+    have_T_ = true;
+    apply_settings();
+    update_relative_pose();
+  }
+  X_des_B_used_ = X_ref_B_;
+  report_ = CycleReport{};
+  report_.d = d_;
+  report_.d_low = d_low();
+  report_.d_high = d_high();
+  report_.margin = margin();
+}
+
+Vector6d BimanualIK::margin() const { return (d_ - d_low()).cwiseMin(d_high() - d_); }
+
+void BimanualIK::update_relative_pose() {
+  forward_kinematics(model_, data_, q_ref_, qd_ref_);
+  kin_.compute(model_, data_, qd_ref_);
+  d_ = kin_.d();
+  X_ref_A_ = kin_.X_WA();
+  X_ref_B_ = kin_.X_WB();
+}
+
+void BimanualIK::build_objective(const HandTargets& desired) {
+  const IKSettings& s = settings_;
+  // (27): the secondary follows the primary through T (with the spring shift) when bimanual is on
+  Vector6d V_des_B;
+  if (s.bimanual) {
+    const Isometry3d T = relative_target_spring();
+    X_des_B_used_ = desired.X_des_primary * T;
+    // the velocity of a frame rigidly attached to the primary's target
+    const Vector3d r = desired.X_des_primary.linear() * T.translation();
+    V_des_B.head<3>() = desired.V_des_primary.head<3>() + desired.V_des_primary.tail<3>().cross(r);
+    V_des_B.tail<3>() = desired.V_des_primary.tail<3>();
+  } else {
+    X_des_B_used_ = desired.X_des_secondary;
+    V_des_B = desired.V_des_secondary;
+  }
+
+  // (26)/(28): ẍ_cmd = K(x_des − x_ref,pre) + D(ẋ_des − ẋ_ref,pre), minus J̇q̇ (29)
+  rhs_.head<6>() = s.K.cwiseProduct(pose_error(desired.X_des_primary, X_ref_A_)) +
+                   s.D.cwiseProduct(desired.V_des_primary - kin_.V_WA()) - kin_.bias_A();
+  rhs_.tail<6>() = s.K.cwiseProduct(pose_error(X_des_B_used_, X_ref_B_)) + s.D.cwiseProduct(V_des_B - kin_.V_WB()) -
+                   kin_.bias_B();
+  J_.topRows<6>() = kin_.J_A();
+  J_.bottomRows<6>() = kin_.J_B();
+  w1_.head<6>() = s.W1_primary;
+  w1_.tail<6>() = s.W1_secondary;
+
+  // (31): ½q̈ᵀHq̈ + gᵀq̈ with H = JᵀW1J + W2 + W3, g = −JᵀW1 rhs − W2 q̈_ref,pre − W3 q̈_posture
+  WJ_.noalias() = w1_.asDiagonal() * J_;
+  problem_.H.noalias() = J_.transpose() * WJ_;
+  problem_.H.diagonal().array() += s.W2 + s.W3;
+  qdd_posture_ = s.posture_kp * (q_home_ - q_ref_) - s.posture_kd * qd_ref_;
+  problem_.g.noalias() = -(WJ_.transpose() * rhs_);
+  problem_.g -= s.W2 * qdd_ref_ + s.W3 * qdd_posture_;
+}
+
+void BimanualIK::build_constraints() {
+  const IKSettings& s = settings_;
+  // (32)-(33): joint limits as simple bounds
+  joint_limits_.compute(q_ref_, qd_ref_);
+  problem_.lb = joint_limits_.lower();
+  problem_.ub = joint_limits_.upper();
+
+  // (21)-(25): bimanual rows 0..5, `constrained` mode only
+  if (s.mode == Mode::Constrained) {
+    if (s.drift == DriftMethod::Numerical) {
+      // the drift by a central difference along q̇ replaces the analytic one
+      Vector6d rel_drift, drift;
+      relative_drift_numeric(model_, scratch_, kin_scratch_, q_ref_, qd_ref_, q_scratch_, rel_drift, drift);
+      bimanual_rows_.compute(kin_);
+      const Vector6d correction = kin_.drift() - drift;  // bounds were built with kin_.drift()
+      problem_.l.head<6>() = bimanual_rows_.lower() + correction;
+      problem_.u.head<6>() = bimanual_rows_.upper() + correction;
+    } else {
+      bimanual_rows_.compute(kin_);
+      problem_.l.head<6>() = bimanual_rows_.lower();
+      problem_.u.head<6>() = bimanual_rows_.upper();
+    }
+    problem_.C.topRows<6>() = bimanual_rows_.A();
+  } else {
+    problem_.C.topRows<6>().setZero();
+    problem_.l.head<6>().setConstant(-qp::kInf);
+    problem_.u.head<6>().setConstant(qp::kInf);
+  }
+
+  // (34)-(35): T-N rows 6..6+n at the reference state
+  if (s.torque_speed) {
+    crba(model_, data_, q_ref_);
+    nonlinear_effects(model_, data_, q_ref_, qd_ref_);
+    torque_speed_.compute(data_.M, data_.h, qd_ref_);
+    problem_.C.bottomRows(n_) = torque_speed_.A();
+    problem_.l.tail(n_) = torque_speed_.lower();
+    problem_.u.tail(n_) = torque_speed_.upper();
+  } else {
+    problem_.C.bottomRows(n_).setZero();
+    problem_.l.tail(n_).setConstant(-qp::kInf);
+    problem_.u.tail(n_).setConstant(qp::kInf);
+  }
+}
+
+const CycleReport& BimanualIK::step(const HandTargets& desired) {
+  const auto t_start = Clock::now();
+  CycleReport& r = report_;
+  r.d = d_;
+  r.d_low = d_low();
+  r.d_high = d_high();
+  r.margin = margin();
+  r.iterations = 0;
+  r.max_slack = 0.0;
+  r.relaxed_status = qp::Status::Invalid;
+
+  build_objective(desired);
+  build_constraints();
+  r.lookahead_conflicts = settings_.mode == Mode::Constrained ? bimanual_rows_.lookahead_conflicts() : 0;
+
+  // solve; on failure the least-violation QP with slack s on the bimanual rows
+  const auto t_solve = Clock::now();
+  const qp::Result& res = solver_.solve(problem_);
+  r.status = res.status;
+  r.iterations = res.iterations;
+  bool have_qdd = false;
+  if (res.status == qp::Status::Optimal && res.x.allFinite()) {
+    qdd_ref_ = res.x;
+    r.outcome = CycleOutcome::Solved;
+    r.active_rows = res.active_rows;
+    r.active_bounds = res.active_bounds;
+    have_qdd = true;
+  } else if (settings_.mode == Mode::Constrained) {
+    relaxed_.H.topLeftCorner(n_, n_) = problem_.H;
+    relaxed_.g.head(n_) = problem_.g;
+    relaxed_.C.leftCols(n_) = problem_.C;
+    relaxed_.l = problem_.l;
+    relaxed_.u = problem_.u;
+    relaxed_.lb.head(n_) = problem_.lb;
+    relaxed_.ub.head(n_) = problem_.ub;
+    const qp::Result& rel = relaxed_solver_.solve(relaxed_);
+    r.relaxed_status = rel.status;
+    r.iterations += rel.iterations;
+    if (rel.status == qp::Status::Optimal && rel.x.allFinite()) {
+      qdd_ref_ = rel.x.head(n_);
+      r.max_slack = rel.x.tail<6>().cwiseAbs().maxCoeff();
+      r.outcome = CycleOutcome::Relaxed;
+      r.active_rows = rel.active_rows;
+      r.active_bounds = rel.active_bounds;
+      have_qdd = true;
+    }
+  }
+  r.solve_time_us = micros(Clock::now() - t_solve);
+  if (!have_qdd) {
+    // hold: damp the reference velocity; the next cycle starts the solver cold
+    qdd_ref_ = -settings_.hold_damping * qd_ref_;
+    r.outcome = CycleOutcome::Held;
+    r.active_rows = 0;
+    r.active_bounds = 0;
+    solver_.reset();
+    relaxed_solver_.reset();
+  }
+
+  // integrate: q_ref += q̇_ref,old Δt + ½q̈Δt²; q̇_ref += q̈Δt
+  const double dt = settings_.dt;
+  q_ref_ += dt * qd_ref_ + (0.5 * dt * dt) * qdd_ref_;
+  qd_ref_ += dt * qdd_ref_;
+  update_relative_pose();
+  r.cycle_time_us = micros(Clock::now() - t_start);
+  return r;
+}
+
+}  // namespace duet::ik
