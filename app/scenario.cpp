@@ -1,0 +1,427 @@
+#include "scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+
+namespace duet::app {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kDeg = M_PI / 180.0;
+
+PoseRef read_pose_ref(const YamlReader& r, const YAML::Node& parent, const std::string& path, const char* key,
+                      PoseRef::Kind fallback) {
+  PoseRef ref;
+  ref.kind = fallback;
+  const YAML::Node n = parent[key];
+  if (!n) return ref;
+  const std::string full = YamlReader::join(path, key);
+  const auto kind_of = [&](const YAML::Node& node, const std::string& p, const std::string& s) {
+    if (s == "home") return PoseRef::Kind::Home;
+    if (s == "phase_start") return PoseRef::Kind::PhaseStart;
+    if (s == "trajectory_start") return PoseRef::Kind::TrajectoryStart;
+    r.fail(node, p, "'" + s + "' is not one of: home | phase_start | trajectory_start");
+  };
+  if (n.IsScalar()) {
+    ref.kind = kind_of(n, full, n.Scalar());
+    return ref;
+  }
+  r.check_map(n, full, {"from", "offset", "rotate_deg"});
+  ref.kind = kind_of(n["from"], YamlReader::join(full, "from"), r.string(n, full, "from", "phase_start"));
+  ref.offset = r.vector<3>(n, full, "offset", Vector3d::Zero(), -5.0, 5.0);
+  ref.rotate = r.vector<3>(n, full, "rotate_deg", Vector3d::Zero(), -180.0, 180.0) * kDeg;
+  return ref;
+}
+
+GeneratorSpec read_generator(const YamlReader& r, const YAML::Node& n, const std::string& path, bool allow_trajectory,
+                             const std::filesystem::path& base_dir) {
+  GeneratorSpec g;
+  if (n.IsScalar()) {
+    if (allow_trajectory && n.Scalar() == "trajectory") {
+      g.type = GeneratorSpec::Type::Trajectory;
+      return g;
+    }
+    if (n.Scalar() == "hold") return g;
+    r.fail(n, path, std::string("expected a generator map {type: ...}") + (allow_trajectory ? ", 'trajectory'" : "") +
+                        " or 'hold'");
+  }
+  if (!n.IsMap()) r.fail(n, path, "expected a generator map {type: hold | sine | min_jerk | replay}");
+  const std::string type = r.choice(n, path, "type", "", {"hold", "sine", "min_jerk", "replay"});
+  if (type == "hold") {
+    r.check_map(n, path, {"type", "at"});
+    g.type = GeneratorSpec::Type::Hold;
+    g.at = read_pose_ref(r, n, path, "at", PoseRef::Kind::PhaseStart);
+  } else if (type == "sine") {
+    r.check_map(n, path, {"type", "center", "position_amplitude", "orientation_amplitude_deg", "frequency", "phase"});
+    g.type = GeneratorSpec::Type::Sine;
+    g.at = read_pose_ref(r, n, path, "center", PoseRef::Kind::Home);
+    g.position_amplitude = r.vector<3>(n, path, "position_amplitude", Vector3d::Zero(), 0.0, 2.0);
+    g.orientation_amplitude = r.vector<3>(n, path, "orientation_amplitude_deg", Vector3d::Zero(), 0.0, 90.0) * kDeg;
+    g.frequency = r.number(n, path, "frequency", 0.0, 0.0, 10.0);
+    g.phase = r.vector<3>(n, path, "phase", Vector3d::Zero(), -2 * M_PI, 2 * M_PI);
+  } else if (type == "min_jerk") {
+    r.check_map(n, path, {"type", "to", "duration"});
+    g.type = GeneratorSpec::Type::MinJerk;
+    if (!n["to"]) r.fail(n, path, "min_jerk needs 'to' (home | phase_start | trajectory_start | {from, offset, rotate_deg})");
+    g.at = read_pose_ref(r, n, path, "to", PoseRef::Kind::PhaseStart);
+    g.duration = r.number(n, path, "duration", 0.0, 0.0, 1e6);
+  } else {
+    r.check_map(n, path, {"type", "file", "filter_time_constant", "scale", "at"});
+    g.type = GeneratorSpec::Type::Replay;
+    g.file = r.string(n, path, "file", "");
+    if (g.file.empty()) r.fail(n, path, "replay needs 'file' (a CSV: t, px, py, pz, qw, qx, qy, qz)");
+    std::filesystem::path f(g.file);
+    if (f.is_relative()) f = base_dir / f;
+    if (!std::filesystem::exists(f)) r.fail(n["file"], YamlReader::join(path, "file"), "no such file: " + f.string());
+    g.file = f.string();
+    g.filter_time_constant = r.number(n, path, "filter_time_constant", 0.05, 0.0, 10.0);
+    g.scale = r.vector<3>(n, path, "scale", Vector3d::Ones(), -10.0, 10.0);
+    g.at = read_pose_ref(r, n, path, "at", PoseRef::Kind::Home);
+  }
+  return g;
+}
+
+Expectation read_expectation(const YamlReader& r, const YAML::Node& n, const std::string& path) {
+  if (!n.IsScalar()) r.fail(n, path, "expected a string 'METRIC OP VALUE', e.g. 'samples_outside_band.reference == 0'");
+  Expectation e;
+  e.text = n.Scalar();
+  e.where = r.where(n, path);
+  static const char* kOps[] = {"<=", ">=", "==", "!=", "<", ">"};
+  std::size_t at = std::string::npos;
+  for (const char* op : kOps) {
+    const std::size_t p = e.text.find(op);
+    if (p != std::string::npos && p < at) {
+      at = p;
+      e.op = op;
+    }
+  }
+  if (at == std::string::npos) r.fail(n, path, "no comparison (<, <=, >, >=, ==, !=) in '" + e.text + "'");
+  const auto trim = [](std::string s) {
+    const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+    return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+  };
+  e.metric = trim(e.text.substr(0, at));
+  std::string rhs = trim(e.text.substr(at + e.op.size()));
+  if (e.metric.empty() || rhs.empty()) r.fail(n, path, "expected 'METRIC OP VALUE' in '" + e.text + "'");
+  // VALUE: a number, a [list], a summary name, or NAME + number/list, NAME * number
+  const auto parse_values = [&](const std::string& text) {
+    std::vector<double> out;
+    YAML::Node v;
+    try {
+      v = YAML::Load(text);
+    } catch (const YAML::Exception&) {
+      r.fail(n, path, "'" + text + "' is not a number or a list of numbers");
+    }
+    const auto num = [&](const YAML::Node& s) {
+      double x = 0;
+      try {
+        x = s.as<double>();
+      } catch (const YAML::Exception&) {
+        r.fail(n, path, "'" + text + "' is not a number or a list of numbers");
+      }
+      if (!std::isfinite(x)) r.fail(n, path, "'" + text + "' is not finite");
+      return x;
+    };
+    if (v.IsScalar()) out.push_back(num(v));
+    else if (v.IsSequence())
+      for (const auto& x : v) out.push_back(num(x));
+    else r.fail(n, path, "'" + text + "' is not a number or a list of numbers");
+    return out;
+  };
+  const bool starts_numeric = rhs[0] == '[' || rhs[0] == '-' || rhs[0] == '.' || std::isdigit(static_cast<unsigned char>(rhs[0]));
+  if (starts_numeric) {
+    e.rhs_values = parse_values(rhs);
+  } else {
+    const std::size_t plus = rhs.find('+');
+    e.rhs_name = trim(rhs.substr(0, plus));
+    if (plus != std::string::npos) e.rhs_values = parse_values(trim(rhs.substr(plus + 1)));
+  }
+  return e;
+}
+
+void emit_vec(YAML::Emitter& out, const Eigen::Ref<const VectorXd>& v, double scale = 1.0) {
+  out << YAML::Flow << YAML::BeginSeq;
+  for (Eigen::Index i = 0; i < v.size(); ++i) out << v[i] * scale;
+  out << YAML::EndSeq;
+}
+
+void emit_pose_ref(YAML::Emitter& out, const PoseRef& p) {
+  const char* kind = p.kind == PoseRef::Kind::Home ? "home"
+                     : p.kind == PoseRef::Kind::PhaseStart ? "phase_start" : "trajectory_start";
+  out << YAML::BeginMap << YAML::Key << "from" << YAML::Value << kind;
+  out << YAML::Key << "offset" << YAML::Value;
+  emit_vec(out, p.offset);
+  out << YAML::Key << "rotate_deg" << YAML::Value;
+  emit_vec(out, p.rotate, 1.0 / kDeg);
+  out << YAML::EndMap;
+}
+
+void emit_generator(YAML::Emitter& out, const GeneratorSpec& g) {
+  using T = GeneratorSpec::Type;
+  if (g.type == T::Trajectory) {
+    out << "trajectory";
+    return;
+  }
+  out << YAML::BeginMap;
+  switch (g.type) {
+    case T::Hold:
+      out << YAML::Key << "type" << YAML::Value << "hold" << YAML::Key << "at" << YAML::Value;
+      emit_pose_ref(out, g.at);
+      break;
+    case T::Sine:
+      out << YAML::Key << "type" << YAML::Value << "sine" << YAML::Key << "center" << YAML::Value;
+      emit_pose_ref(out, g.at);
+      out << YAML::Key << "position_amplitude" << YAML::Value;
+      emit_vec(out, g.position_amplitude);
+      out << YAML::Key << "orientation_amplitude_deg" << YAML::Value;
+      emit_vec(out, g.orientation_amplitude, 1.0 / kDeg);
+      out << YAML::Key << "frequency" << YAML::Value << g.frequency << YAML::Key << "phase" << YAML::Value;
+      emit_vec(out, g.phase);
+      break;
+    case T::MinJerk:
+      out << YAML::Key << "type" << YAML::Value << "min_jerk" << YAML::Key << "to" << YAML::Value;
+      emit_pose_ref(out, g.at);
+      out << YAML::Key << "duration" << YAML::Value << g.duration;
+      break;
+    case T::Replay:
+      out << YAML::Key << "type" << YAML::Value << "replay" << YAML::Key << "file" << YAML::Value << g.file;
+      out << YAML::Key << "filter_time_constant" << YAML::Value << g.filter_time_constant;
+      out << YAML::Key << "scale" << YAML::Value;
+      emit_vec(out, g.scale);
+      out << YAML::Key << "at" << YAML::Value;
+      emit_pose_ref(out, g.at);
+      break;
+    case T::Trajectory: break;
+  }
+  out << YAML::EndMap;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  YamlReader r = YamlReader::from_file(path);
+  for (const std::string& o : overrides) r.apply_override(o);
+  const YAML::Node& root = r.root();
+  const std::filesystem::path base_dir = std::filesystem::absolute(path).parent_path();
+
+  r.check_map(root, "", {"name", "description", "seed", "duration", "model", "control", "ik", "stabilizer",
+                         "trajectory", "phases", "log", "expect"});
+  Scenario s;
+  s.file = path;
+  s.name = r.string(root, "", "name", std::filesystem::path(path).stem().string());
+  s.description = r.string(root, "", "description", "");
+  s.seed = static_cast<std::uint64_t>(r.number(root, "", "seed", 1.0, 0.0, 4294967295.0));
+  s.duration = r.number(root, "", "duration", 10.0, 1e-3, 1e6);
+
+  if (const YAML::Node m = root["model"]) {
+    r.check_map(m, "model", {"mjcf", "urdf", "home"});
+    s.mjcf = r.string(m, "model", "mjcf", s.mjcf);
+    s.urdf = r.string(m, "model", "urdf", s.urdf);
+    s.home = r.string(m, "model", "home", s.home);
+  }
+  if (const YAML::Node c = root["control"]) {
+    r.check_map(c, "control", {"dt", "substeps"});
+    s.dt = r.number(c, "control", "dt", s.dt, 1e-4, 0.02);
+    s.substeps = r.integer(c, "control", "substeps", s.substeps, 1, 100);
+  }
+
+  if (const YAML::Node ik = root["ik"]) {
+    r.check_map(ik, "ik", {"mode", "bimanual", "relative_target", "tolerance", "damper", "gains", "weights", "spring",
+                           "torque_speed", "lookahead", "drift", "exact_orientation_map"});
+    s.mode = r.choice(ik, "ik", "mode", s.mode, {"task", "constrained"});
+    s.bimanual = r.boolean(ik, "ik", "bimanual", s.bimanual);
+    if (const YAML::Node t = ik["relative_target"]) {
+      if (!(t.IsScalar() && t.Scalar() == "home")) {
+        r.check_map(t, "ik.relative_target", {"position", "orientation_deg"});
+        Vector6d d;
+        d.head<3>() = r.vector<3>(t, "ik.relative_target", "position", Vector3d::Zero(), -2.0, 2.0);
+        d.tail<3>() = r.vector<3>(t, "ik.relative_target", "orientation_deg", Vector3d::Zero(), -180.0, 180.0) * kDeg;
+        s.relative_target = d;
+      }
+    }
+    if (const YAML::Node t = ik["tolerance"]) {
+      r.check_map(t, "ik.tolerance", {"position", "orientation_deg"});
+      s.tolerance_position = r.vector<3>(t, "ik.tolerance", "position", s.tolerance_position, 1e-5, 1.0);
+      s.tolerance_orientation =
+          r.vector<3>(t, "ik.tolerance", "orientation_deg", s.tolerance_orientation / kDeg, 1e-3, 90.0) * kDeg;
+    }
+    if (const YAML::Node d = ik["damper"]) {
+      r.check_map(d, "ik.damper", {"omega_n", "xi"});
+      s.omega_n = r.number(d, "ik.damper", "omega_n", s.omega_n, 1e-3, 1e4);
+      s.xi = r.number(d, "ik.damper", "xi", s.xi, 1.0, 100.0);
+    }
+    if (const YAML::Node g = ik["gains"]) {
+      r.check_map(g, "ik.gains", {"K", "D"});
+      s.K = r.vector<6>(g, "ik.gains", "K", s.K, 0.0, 1e6);
+      s.D = r.vector<6>(g, "ik.gains", "D", s.D, 0.0, 1e4);
+    }
+    if (const YAML::Node w = ik["weights"]) {
+      r.check_map(w, "ik.weights", {"task", "smoothing", "posture"});
+      s.W1 = r.vector<6>(w, "ik.weights", "task", s.W1, 0.0, 1e6);
+      s.W2 = r.number(w, "ik.weights", "smoothing", s.W2, 0.0, 1e6);
+      s.W3 = r.number(w, "ik.weights", "posture", s.W3, 0.0, 1e6);
+    }
+    if (const YAML::Node sp = ik["spring"]) {
+      r.check_map(sp, "ik.spring", {"force", "stiffness"});
+      s.spring_force = r.vector<6>(sp, "ik.spring", "force", s.spring_force, -1e4, 1e4);
+      s.spring_stiffness = r.vector<6>(sp, "ik.spring", "stiffness", s.spring_stiffness, 1e-6, 1e9);
+    }
+    if (const YAML::Node tn = ik["torque_speed"]) {
+      r.check_map(tn, "ik.torque_speed", {"enabled", "include_bias"});
+      s.torque_speed = r.boolean(tn, "ik.torque_speed", "enabled", s.torque_speed);
+      s.torque_include_bias = r.boolean(tn, "ik.torque_speed", "include_bias", s.torque_include_bias);
+    }
+    s.lookahead = r.boolean(ik, "ik", "lookahead", s.lookahead);
+    s.drift = r.choice(ik, "ik", "drift", s.drift, {"analytic", "numerical"});
+    s.exact_orientation_map = r.boolean(ik, "ik", "exact_orientation_map", s.exact_orientation_map);
+  }
+  if (const YAML::Node st = root["stabilizer"]) {
+    r.check_map(st, "stabilizer", {"omega"});
+    s.stabilizer_omega = r.number(st, "stabilizer", "omega", s.stabilizer_omega, 0.0, 1e3);
+  }
+
+  if (const YAML::Node t = root["trajectory"]) s.trajectory = read_generator(r, t, "trajectory", false, base_dir);
+
+  if (const YAML::Node ph = root["phases"]) {
+    if (!ph.IsSequence() || ph.size() == 0) r.fail(ph, "phases", "expected a non-empty list of phases");
+    double start = 0.0;
+    for (std::size_t i = 0; i < ph.size(); ++i) {
+      const std::string p = "phases." + std::to_string(i);
+      const YAML::Node n = ph[i];
+      r.check_map(n, p, {"name", "duration", "primary", "secondary", "bimanual", "mode", "spring_force",
+                         "capture_relative_target"});
+      PhaseSpec phase;
+      phase.name = r.string(n, p, "name", "phase" + std::to_string(i));
+      const bool last = i + 1 == ph.size();
+      if (!last && !n["duration"]) r.fail(n, p, "every phase but the last needs a 'duration'");
+      phase.duration = r.number(n, p, "duration", 0.0, 1e-3, 1e6);
+      phase.start = start;
+      start += phase.duration;
+      if (start >= s.duration && !last)
+        r.fail(n["duration"], p + ".duration",
+               "phases end at " + std::to_string(start) + " s, past the scenario's duration " + std::to_string(s.duration) + " s");
+      phase.primary = n["primary"] ? read_generator(r, n["primary"], p + ".primary", true, base_dir) : GeneratorSpec{};
+      if (n["secondary"]) phase.secondary = read_generator(r, n["secondary"], p + ".secondary", true, base_dir);
+      if (n["bimanual"]) phase.bimanual = r.boolean(n, p, "bimanual", true);
+      if (n["mode"]) phase.mode = r.choice(n, p, "mode", "", {"task", "constrained"});
+      phase.spring_force = r.vector<6>(n, p, "spring_force", -1e4, 1e4);
+      phase.capture_relative_target = r.boolean(n, p, "capture_relative_target", false);
+      s.phases.push_back(phase);
+    }
+  } else {
+    PhaseSpec only;
+    only.name = "main";
+    only.primary.type = root["trajectory"] ? GeneratorSpec::Type::Trajectory : GeneratorSpec::Type::Hold;
+    s.phases.push_back(only);
+  }
+  for (PhaseSpec& ph : s.phases) {
+    if (ph.primary.type == GeneratorSpec::Type::Trajectory && !root["trajectory"])
+      r.fail(root, "trajectory", "phase '" + ph.name + "' follows 'trajectory', but the scenario defines none");
+    if (ph.primary.type == GeneratorSpec::Type::MinJerk && ph.primary.duration <= 0.0) {
+      if (ph.duration <= 0.0) r.fail(root["phases"], "phases", "min_jerk in the last phase needs its own 'duration'");
+      ph.primary.duration = ph.duration;
+    }
+    if (ph.secondary && ph.secondary->type == GeneratorSpec::Type::MinJerk && ph.secondary->duration <= 0.0) {
+      if (ph.duration <= 0.0) r.fail(root["phases"], "phases", "min_jerk in the last phase needs its own 'duration'");
+      ph.secondary->duration = ph.duration;
+    }
+  }
+  s.phases.back().duration = s.duration - s.phases.back().start;
+
+  if (const YAML::Node l = root["log"]) {
+    r.check_map(l, "log", {"every"});
+    s.log_every = r.integer(l, "log", "every", 1, 1, 1000000);
+  }
+  if (const YAML::Node e = root["expect"]) {
+    if (!e.IsSequence()) r.fail(e, "expect", "expected a list of 'METRIC OP VALUE' strings");
+    for (std::size_t i = 0; i < e.size(); ++i) s.expect.push_back(read_expectation(r, e[i], "expect." + std::to_string(i)));
+  }
+  return s;
+}
+
+std::string Scenario::resolved_yaml() const {
+  YAML::Emitter out;
+  out.SetDoublePrecision(12);
+  out << YAML::BeginMap;
+  out << YAML::Key << "name" << YAML::Value << name;
+  if (!description.empty()) out << YAML::Key << "description" << YAML::Value << description;
+  out << YAML::Key << "seed" << YAML::Value << seed;
+  out << YAML::Key << "duration" << YAML::Value << duration;
+  out << YAML::Key << "model" << YAML::Value << YAML::BeginMap << YAML::Key << "mjcf" << YAML::Value << mjcf
+      << YAML::Key << "urdf" << YAML::Value << urdf << YAML::Key << "home" << YAML::Value << home << YAML::EndMap;
+  out << YAML::Key << "control" << YAML::Value << YAML::BeginMap << YAML::Key << "dt" << YAML::Value << dt
+      << YAML::Key << "substeps" << YAML::Value << substeps << YAML::EndMap;
+  out << YAML::Key << "ik" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "mode" << YAML::Value << mode << YAML::Key << "bimanual" << YAML::Value << bimanual;
+  out << YAML::Key << "relative_target" << YAML::Value;
+  if (relative_target) {
+    out << YAML::BeginMap << YAML::Key << "position" << YAML::Value;
+    emit_vec(out, relative_target->head<3>());
+    out << YAML::Key << "orientation_deg" << YAML::Value;
+    emit_vec(out, relative_target->tail<3>(), 1.0 / kDeg);
+    out << YAML::EndMap;
+  } else {
+    out << "home";
+  }
+  out << YAML::Key << "tolerance" << YAML::Value << YAML::BeginMap << YAML::Key << "position" << YAML::Value;
+  emit_vec(out, tolerance_position);
+  out << YAML::Key << "orientation_deg" << YAML::Value;
+  emit_vec(out, tolerance_orientation, 1.0 / kDeg);
+  out << YAML::EndMap;
+  out << YAML::Key << "damper" << YAML::Value << YAML::BeginMap << YAML::Key << "omega_n" << YAML::Value << omega_n
+      << YAML::Key << "xi" << YAML::Value << xi << YAML::EndMap;
+  out << YAML::Key << "gains" << YAML::Value << YAML::BeginMap << YAML::Key << "K" << YAML::Value;
+  emit_vec(out, K);
+  out << YAML::Key << "D" << YAML::Value;
+  emit_vec(out, D);
+  out << YAML::EndMap;
+  out << YAML::Key << "weights" << YAML::Value << YAML::BeginMap << YAML::Key << "task" << YAML::Value;
+  emit_vec(out, W1);
+  out << YAML::Key << "smoothing" << YAML::Value << W2 << YAML::Key << "posture" << YAML::Value << W3 << YAML::EndMap;
+  out << YAML::Key << "spring" << YAML::Value << YAML::BeginMap << YAML::Key << "force" << YAML::Value;
+  emit_vec(out, spring_force);
+  out << YAML::Key << "stiffness" << YAML::Value;
+  emit_vec(out, spring_stiffness);
+  out << YAML::EndMap;
+  out << YAML::Key << "torque_speed" << YAML::Value << YAML::BeginMap << YAML::Key << "enabled" << YAML::Value
+      << torque_speed << YAML::Key << "include_bias" << YAML::Value << torque_include_bias << YAML::EndMap;
+  out << YAML::Key << "lookahead" << YAML::Value << lookahead;
+  out << YAML::Key << "drift" << YAML::Value << drift;
+  out << YAML::Key << "exact_orientation_map" << YAML::Value << exact_orientation_map;
+  out << YAML::EndMap;
+  out << YAML::Key << "stabilizer" << YAML::Value << YAML::BeginMap << YAML::Key << "omega" << YAML::Value
+      << stabilizer_omega << YAML::EndMap;
+  out << YAML::Key << "trajectory" << YAML::Value;
+  emit_generator(out, trajectory);
+  out << YAML::Key << "phases" << YAML::Value << YAML::BeginSeq;
+  for (const PhaseSpec& p : phases) {
+    out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << p.name;
+    out << YAML::Key << "duration" << YAML::Value << p.duration;
+    out << YAML::Key << "primary" << YAML::Value;
+    emit_generator(out, p.primary);
+    if (p.secondary) {
+      out << YAML::Key << "secondary" << YAML::Value;
+      emit_generator(out, *p.secondary);
+    }
+    if (p.bimanual) out << YAML::Key << "bimanual" << YAML::Value << *p.bimanual;
+    if (p.mode) out << YAML::Key << "mode" << YAML::Value << *p.mode;
+    if (p.spring_force) {
+      out << YAML::Key << "spring_force" << YAML::Value;
+      emit_vec(out, *p.spring_force);
+    }
+    if (p.capture_relative_target) out << YAML::Key << "capture_relative_target" << YAML::Value << true;
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  out << YAML::Key << "log" << YAML::Value << YAML::BeginMap << YAML::Key << "every" << YAML::Value << log_every
+      << YAML::EndMap;
+  out << YAML::Key << "expect" << YAML::Value << YAML::BeginSeq;
+  for (const Expectation& e : expect) out << e.text;
+  out << YAML::EndSeq;
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace duet::app

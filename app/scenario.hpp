@@ -1,0 +1,120 @@
+#pragma once
+// A scenario file (YAML), read strictly: every key, its type and range are checked, defaults are
+// those of docs/scenarios.md, and `--set KEY=VALUE` overrides are applied before the checks.
+// The Scenario struct is the resolved file: write_resolved() saves it for the run's folder.
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "duet/types.hpp"
+#include "yaml_reader.hpp"
+
+namespace duet::app {
+
+// Where a generator's poses are anchored.
+struct PoseRef {
+  enum class Kind {
+    Home,             // the hand's pose at the home posture
+    PhaseStart,       // the desired pose at the start of the phase (continuity)
+    TrajectoryStart,  // the pose of the scenario's `trajectory` at its t = 0
+  };
+  Kind kind = Kind::PhaseStart;
+  Vector3d offset = Vector3d::Zero();       // m, added in W
+  Vector3d rotate = Vector3d::Zero();       // rad, a W-frame rotation vector applied on the left
+};
+
+struct GeneratorSpec {
+  enum class Type { Hold, Sine, MinJerk, Replay, Trajectory /* the scenario's `trajectory` */ };
+  Type type = Type::Hold;
+  PoseRef at;        // hold: the pose; sine: the centre; min_jerk: the end (`to`)
+  // sine (Table I)
+  Vector3d position_amplitude = Vector3d::Zero();
+  Vector3d orientation_amplitude = Vector3d::Zero();  // rad
+  double frequency = 0.0;
+  Vector3d phase = Vector3d::Zero();
+  // min_jerk
+  double duration = 0.0;  // s; 0: the phase's duration
+  // replay
+  std::string file;
+  double filter_time_constant = 0.05;
+  Vector3d scale = Vector3d::Ones();  // applied to the recorded positions
+};
+
+struct PhaseSpec {
+  std::string name;
+  double duration = 0.0;  // s; the last phase runs to the end (0 there)
+  double start = 0.0;     // s, resolved
+  GeneratorSpec primary;
+  std::optional<GeneratorSpec> secondary;  // used while bimanual is off
+  std::optional<bool> bimanual;
+  std::optional<std::string> mode;  // task | constrained
+  std::optional<Vector6d> spring_force;
+  bool capture_relative_target = false;  // T := current reference relative pose at phase start
+};
+
+struct Expectation {
+  std::string text;      // as written
+  std::string metric;    // a dotted path into summary.json
+  std::string op;        // <, <=, >, >=, ==, !=
+  std::string rhs_name;  // a dotted summary path on the right, or empty
+  std::vector<double> rhs_values;  // numbers on the right (added to rhs_name's value when both)
+  std::string where;     // file:line:column
+};
+
+struct Scenario {
+  std::string file;
+  std::string name;
+  std::string description;
+  std::uint64_t seed = 1;
+  double duration = 10.0;
+
+  // models
+  std::string mjcf = "models/duet_scene.xml";
+  std::string urdf = "models/duet.urdf";
+  std::string home = "models/home_pose.yaml";
+
+  // timing
+  double dt = 0.001;  // controller period
+  int substeps = 1;   // plant steps per control cycle (plant timestep = dt / substeps)
+
+  // controller (SPEC §2; Table II defaults)
+  std::string mode = "constrained";
+  bool bimanual = true;
+  std::optional<Vector6d> relative_target;  // d* as [p (m); rotation vector (rad)], default: home
+  Vector3d tolerance_position = Vector3d::Constant(0.015);
+  Vector3d tolerance_orientation = Vector3d::Constant(2.0 * M_PI / 180.0);
+  double omega_n = 20.0, xi = 1.0;
+  Vector6d K = (Vector6d() << 400, 400, 400, 400, 400, 400).finished();
+  Vector6d D = (Vector6d() << 40, 40, 40, 40, 40, 40).finished();
+  Vector6d W1 = (Vector6d() << 1, 1, 1, 0.1, 0.1, 0.1).finished();
+  double W2 = 1e-4;
+  double W3 = 1e-4;  // posture
+  Vector6d spring_force = Vector6d::Zero();
+  Vector6d spring_stiffness = Vector6d::Constant(1000.0);
+  bool torque_speed = true;
+  bool torque_include_bias = true;
+  bool lookahead = true;
+  std::string drift = "analytic";
+  bool exact_orientation_map = true;
+
+  // stabilizer
+  double stabilizer_omega = 30.0;  // rad/s: Kp = ω², Kd = 2ω
+
+  GeneratorSpec trajectory;
+  std::vector<PhaseSpec> phases;
+
+  // log
+  int log_every = 1;
+
+  std::vector<Expectation> expect;
+
+  // the YAML of the resolved scenario (every key, defaults filled in)
+  std::string resolved_yaml() const;
+};
+
+// Reads and checks `path` with the overrides applied. Throws InputError (file:line:column, key).
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+}  // namespace duet::app

@@ -1,0 +1,236 @@
+#include "yaml_reader.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+namespace duet::app {
+namespace {
+
+std::string describe_range(double min, double max) {
+  std::ostringstream s;
+  s.precision(10);
+  if (std::isinf(min) && std::isinf(max)) return "a finite number";
+  if (std::isinf(max)) s << "a number >= " << min;
+  else if (std::isinf(min)) s << "a number <= " << max;
+  else s << "a number in [" << min << ", " << max << "]";
+  return s.str();
+}
+
+std::vector<std::string> split_path(const std::string& key) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return parts;
+}
+
+bool is_index(const std::string& s) {
+  return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+}
+
+}  // namespace
+
+YamlReader YamlReader::from_file(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw InputError(path, "", "no such file");
+  if (std::filesystem::is_directory(path)) throw InputError(path, "", "is a folder, not a scenario file");
+  YamlReader r;
+  r.file_ = path;
+  try {
+    r.root_ = YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1), "",
+                     "bad YAML: " + e.msg);
+  } catch (const YAML::BadFile&) {
+    throw InputError(path, "", "cannot read the file");
+  }
+  if (!r.root_.IsMap()) throw InputError(path, "", "a scenario file must be a YAML map of keys");
+  return r;
+}
+
+YamlReader YamlReader::from_string(const std::string& text, const std::string& name) {
+  YamlReader r;
+  r.file_ = name;
+  try {
+    r.root_ = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1), "",
+                     "bad YAML: " + e.msg);
+  }
+  if (!r.root_.IsMap()) throw InputError(name, "", "a scenario file must be a YAML map of keys");
+  return r;
+}
+
+void YamlReader::apply_override(const std::string& assignment) {
+  const std::string where = "--set " + assignment;
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) throw InputError(where, "", "expected KEY=VALUE");
+  const std::string key = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  YAML::Node value;
+  try {
+    value = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(where, key, "VALUE is not valid YAML: " + e.msg);
+  }
+  if (text.empty() || value.IsNull()) throw InputError(where, key, "missing VALUE");
+  const std::vector<std::string> parts = split_path(key);
+  for (const std::string& p : parts)
+    if (p.empty()) throw InputError(where, key, "empty component in the key");
+  // walk down, creating maps where keys are absent (an unknown key is then reported by the schema)
+  std::vector<YAML::Node> chain{root_};
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node cur = chain.back();
+    YAML::Node next;
+    if (cur.IsSequence()) {
+      if (!is_index(parts[i]) || std::stoul(parts[i]) >= cur.size())
+        throw InputError(where, key, "'" + parts[i] + "' is not an index of the list at this place");
+      next = cur[std::stoul(parts[i])];
+    } else {
+      if (!cur.IsMap() && !cur.IsNull()) throw InputError(where, key, "'" + parts[i] + "' is not a map");
+      if (!cur[parts[i]]) cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next = cur[parts[i]];
+    }
+    chain.push_back(next);
+  }
+  YAML::Node parent = chain.back();
+  const std::string& last = parts.back();
+  if (parent.IsSequence()) {
+    if (!is_index(last) || std::stoul(last) >= parent.size())
+      throw InputError(where, key, "'" + last + "' is not an index of the list at this place");
+    parent[std::stoul(last)] = value;
+  } else {
+    if (!parent.IsMap() && !parent.IsNull()) throw InputError(where, key, "the parent is not a map");
+    parent[last] = value;
+  }
+  overridden_[key] = where;
+}
+
+std::string YamlReader::where(const YAML::Node& node, const std::string& path) const {
+  // the deepest overridden prefix of `path` wins
+  for (std::string p = path.substr(0, path.find('['));;) {
+    if (auto it = overridden_.find(p); it != overridden_.end()) return it->second;
+    const std::size_t dot = p.rfind('.');
+    if (dot == std::string::npos) break;
+    p.resize(dot);
+  }
+  const YAML::Mark m = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
+  if (m.is_null()) return file_;
+  return file_ + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
+void YamlReader::fail(const YAML::Node& node, const std::string& path, const std::string& what) const {
+  throw InputError(where(node, path), path, what);
+}
+
+void YamlReader::check_map(const YAML::Node& node, const std::string& path,
+                           std::initializer_list<const char*> allowed) const {
+  if (!node.IsMap()) fail(node, path, "expected a map of keys");
+  std::set<std::string> seen;
+  for (const auto& kv : node) {
+    const std::string k = kv.first.as<std::string>();
+    const std::string full = join(path, k);
+    bool ok = false;
+    for (const char* a : allowed) ok = ok || k == a;
+    if (!ok) {
+      std::string list;
+      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      throw InputError(where(kv.first, full), full, "unknown key (expected one of: " + list + ")");
+    }
+    if (!seen.insert(k).second) throw InputError(where(kv.first, full), full, "duplicate key");
+  }
+}
+
+double YamlReader::to_number(const YAML::Node& node, const std::string& path, double min, double max) const {
+  if (!node.IsScalar()) fail(node, path, "expected " + describe_range(min, max));
+  const std::string& s = node.Scalar();
+  double x = 0.0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+  if (s.empty() || ec != std::errc() || ptr != s.data() + s.size())
+    fail(node, path, "'" + s + "' is not a number (expected " + describe_range(min, max) + ")");
+  if (!std::isfinite(x)) fail(node, path, "'" + s + "' is not finite (expected " + describe_range(min, max) + ")");
+  if (x < min || x > max) fail(node, path, "value " + s + " is out of range (expected " + describe_range(min, max) + ")");
+  return x;
+}
+
+std::optional<double> YamlReader::number(const YAML::Node& parent, const std::string& path, const char* key,
+                                         double min, double max) const {
+  const YAML::Node n = parent[key];
+  if (!n) return std::nullopt;
+  return to_number(n, join(path, key), min, max);
+}
+
+double YamlReader::number(const YAML::Node& parent, const std::string& path, const char* key, double fallback,
+                          double min, double max) const {
+  return number(parent, path, key, min, max).value_or(fallback);
+}
+
+int YamlReader::integer(const YAML::Node& parent, const std::string& path, const char* key, int fallback, int min,
+                        int max) const {
+  const YAML::Node n = parent[key];
+  if (!n) return fallback;
+  const std::string full = join(path, key);
+  const double x = to_number(n, full, min, max);
+  if (x != std::floor(x)) fail(n, full, "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+  return static_cast<int>(x);
+}
+
+bool YamlReader::boolean(const YAML::Node& parent, const std::string& path, const char* key, bool fallback) const {
+  const YAML::Node n = parent[key];
+  if (!n) return fallback;
+  const std::string full = join(path, key);
+  if (n.IsScalar()) {
+    const std::string& s = n.Scalar();
+    if (s == "true") return true;
+    if (s == "false") return false;
+  }
+  fail(n, full, "expected true or false");
+}
+
+std::string YamlReader::string(const YAML::Node& parent, const std::string& path, const char* key,
+                               const std::string& fallback) const {
+  const YAML::Node n = parent[key];
+  if (!n) return fallback;
+  if (!n.IsScalar()) fail(n, join(path, key), "expected a string");
+  return n.Scalar();
+}
+
+std::string YamlReader::choice(const YAML::Node& parent, const std::string& path, const char* key,
+                               const std::string& fallback, std::initializer_list<const char*> choices) const {
+  const std::string s = string(parent, path, key, fallback);
+  for (const char* c : choices)
+    if (s == c) return s;
+  std::string list;
+  for (const char* c : choices) list += (list.empty() ? "" : " | ") + std::string(c);
+  fail(parent[key], join(path, key), "'" + s + "' is not one of: " + list);
+}
+
+template <int N>
+std::optional<Eigen::Matrix<double, N, 1>> YamlReader::vector(const YAML::Node& parent, const std::string& path,
+                                                              const char* key, double min, double max) const {
+  const YAML::Node n = parent[key];
+  if (!n) return std::nullopt;
+  const std::string full = join(path, key);
+  Eigen::Matrix<double, N, 1> v;
+  if (n.IsScalar()) {
+    v.setConstant(to_number(n, full, min, max));
+    return v;
+  }
+  if (!n.IsSequence() || n.size() != static_cast<std::size_t>(N))
+    fail(n, full, "expected a number or a list of " + std::to_string(N) + " numbers");
+  for (int i = 0; i < N; ++i) v[i] = to_number(n[i], full + "[" + std::to_string(i) + "]", min, max);
+  return v;
+}
+
+template std::optional<Eigen::Matrix<double, 3, 1>> YamlReader::vector<3>(const YAML::Node&, const std::string&,
+                                                                          const char*, double, double) const;
+template std::optional<Eigen::Matrix<double, 6, 1>> YamlReader::vector<6>(const YAML::Node&, const std::string&,
+                                                                          const char*, double, double) const;
+
+}  // namespace duet::app
