@@ -9,6 +9,13 @@
 //
 // CONTRACT (shared with the controller; extend, do not break). Spatial 6-vectors are [linear;
 // angular], both expressed in W ("world-aligned"), linear parts taken at the frame's origin.
+//
+// Reduced tree (docs/robot-model.md): body i of the model is the child link of the i-th active
+// joint in depth-first order of the URDF tree (parents before children); every link reached from
+// it through fixed or held joints is merged into it (transforms composed, spatial inertias added).
+// Links before the first active joint belong to the root, fixed to W. Each URDF link remains a
+// frame: (body, fixed placement X_BF in that body). Body frames are the URDF joint frames (= the
+// child link's frame), so a joint's axis is a constant unit vector in its body's frame.
 
 #include <map>
 #include <string>
@@ -40,7 +47,42 @@ class RobotModel {
 
   Vector3d gravity{0.0, 0.0, -9.81};
 
-  // the implementation's tree (bodies, joint axes, fixed transforms, spatial inertias) follows
+  // ---- the implementation's tree (read by the algorithms and the tests) ----
+
+  // One body per active joint, parents before children (body index ≠ joint index in general).
+  struct Body {
+    int parent = -1;         // body index of the parent, -1 = the root (fixed to W)
+    int idx_v = 0;           // this joint's index in q, v, the columns of J and the rows of M
+    bool prismatic = false;  // else revolute / continuous
+    Matrix3d R_PJ;           // joint frame at q = 0 in the parent body: rotation ...
+    Vector3d p_PJ;           // ... and origin
+    Vector3d axis_J;         // unit joint axis in the body (= joint) frame
+    Vector3d axis_P;         // the same axis in the parent body: R_PJ axis_J (constant)
+    double mass = 0.0;       // the body's merged links:
+    Vector3d c_B;            //   centre of mass in B
+    Matrix3d I_C_B;          //   rotational inertia about the centre of mass, B's axes
+    std::string joint;       // URDF joint name
+    std::string link;        // URDF child link name
+  };
+  // A URDF link: rigidly attached to `body` (-1: the root, then X_BF is X_WF) at X_BF.
+  struct Frame {
+    std::string name;
+    int body = -1;
+    Matrix3d R_BF;
+    Vector3d p_BF;
+  };
+  const std::vector<Body>& bodies() const { return bodies_; }
+  const std::vector<Frame>& frames() const { return frames_; }
+  const std::string& urdf_path() const { return urdf_path_; }
+
+ private:
+  RobotModel() = default;
+  std::string urdf_path_;
+  std::vector<std::string> joint_names_;
+  std::vector<Body> bodies_;
+  std::vector<Frame> frames_;
+  std::map<std::string, int> frame_ids_;
+  VectorXd q_low_, q_high_, tau_max_, qd_max_;
 };
 
 struct RobotData {
@@ -48,10 +90,29 @@ struct RobotData {
   MatrixXd M;    // nv×nv joint-space inertia, after crba()
   VectorXd h;    // nv bias: Coriolis + centrifugal + gravity, after nonlinear_effects()
   VectorXd tau;  // nv, after rnea()
-  // the implementation's buffers follow
+
+  // ---- the implementation's buffers, one entry per body (index as RobotModel::bodies()) ----
+  // A spatial inertia about W's origin in W's axes: mass m, first moment h = m c, rotational
+  // inertia I_O about the origin (Featherstone 2008, §2.13).
+  struct Inertia {
+    double m = 0.0;
+    Vector3d h = Vector3d::Zero();
+    Matrix3d I_O = Matrix3d::Zero();
+  };
+  std::vector<Matrix3d> R_WB;   // body orientations
+  std::vector<Vector3d> p_WB;   // body origins (= joint origins)
+  std::vector<Vector6d> S;      // joint motion subspace, [linear at W's origin; angular], in W
+  std::vector<Vector6d> V;      // body spatial velocity, same convention (after forward_kinematics)
+  std::vector<Vector6d> A;      // spatial acceleration: at q̈ = 0 without gravity after
+                                // forward_kinematics, the RNEA's (with gravity) after rnea
+  std::vector<Vector6d> f;      // RNEA: net spatial force on the subtree, about W's origin
+  std::vector<Inertia> Y;       // body inertias in W
+  std::vector<Inertia> Ycrb;    // composite inertias of the subtrees, in W
+  mutable std::vector<Isometry3d> X_WF;  // frame poses, filled on demand by frame_pose()
 };
 
 // Poses and velocities of every body for (q, v). Call before the frame functions below.
+// Also stores the bodies' spatial accelerations at q̈ = 0 for frame_acceleration_bias().
 void forward_kinematics(const RobotModel& model, RobotData& data, const Eigen::Ref<const VectorXd>& q,
                         const Eigen::Ref<const VectorXd>& v);
 // X_WF of frame `frame`, after forward_kinematics.

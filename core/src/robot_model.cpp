@@ -1,0 +1,250 @@
+// RobotModel::from_urdf: read the URDF with urdfdom and reduce its tree to the active joints
+// (docs/robot-model.md, "The reduced tree").
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "duet/error.hpp"
+#include "duet/robot_model.hpp"
+
+namespace duet {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// urdfdom reports through console_bridge and then returns null; collect its messages so that the
+// InputError can say what it found wrong (which link, joint or attribute).
+class CollectMessages : public console_bridge::OutputHandler {
+ public:
+  CollectMessages() { console_bridge::useOutputHandler(this); }
+  ~CollectMessages() override { console_bridge::restorePreviousOutputHandler(); }
+  CollectMessages(const CollectMessages&) = delete;
+  CollectMessages& operator=(const CollectMessages&) = delete;
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages.push_back(text);
+  }
+  std::vector<std::string> messages;
+};
+
+// A rigid transform as rotation + translation (X_AB: B in A).
+struct Transform {
+  Matrix3d R = Matrix3d::Identity();
+  Vector3d p = Vector3d::Zero();
+  Transform operator*(const Transform& b) const { return {R * b.R, p + R * b.p}; }
+};
+
+Transform to_transform(const urdf::Pose& pose) {
+  const Quaterniond quat(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
+  return {quat.normalized().toRotationMatrix(), Vector3d(pose.position.x, pose.position.y, pose.position.z)};
+}
+
+Vector3d to_vector(const urdf::Vector3& v) { return {v.x, v.y, v.z}; }
+
+bool is_movable(int type) {
+  return type == urdf::Joint::REVOLUTE || type == urdf::Joint::CONTINUOUS || type == urdf::Joint::PRISMATIC;
+}
+
+const char* type_name(int type) {
+  switch (type) {
+    case urdf::Joint::REVOLUTE: return "revolute";
+    case urdf::Joint::CONTINUOUS: return "continuous";
+    case urdf::Joint::PRISMATIC: return "prismatic";
+    case urdf::Joint::FLOATING: return "floating";
+    case urdf::Joint::PLANAR: return "planar";
+    case urdf::Joint::FIXED: return "fixed";
+    default: return "unknown";
+  }
+}
+
+// The motion of a 1-DoF joint at value q, in its own frame.
+Transform joint_motion(int type, const Vector3d& axis, double q) {
+  Transform X;
+  if (type == urdf::Joint::PRISMATIC) {
+    X.p = axis * q;
+  } else if (type == urdf::Joint::REVOLUTE || type == urdf::Joint::CONTINUOUS) {
+    X.R = Eigen::AngleAxisd(q, axis).toRotationMatrix();
+  }
+  return X;
+}
+
+// Adds a link's inertia (mass m, centre c and rotational inertia I_C, both in B) to the body's:
+// first moments add, rotational inertias are moved to the new centre by the parallel-axis theorem.
+void add_inertia(RobotModel::Body& body, double m, const Vector3d& c, const Matrix3d& I_C) {
+  if (m <= 0.0) return;
+  const double m_new = body.mass + m;
+  const Vector3d c_new = (body.mass * body.c_B + m * c) / m_new;
+  auto shifted = [](double mass, const Vector3d& d) -> Matrix3d {  // m (|d|² 1 − d dᵀ)
+    return mass * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose());
+  };
+  body.I_C_B = body.I_C_B + shifted(body.mass, body.c_B - c_new) + I_C + shifted(m, c - c_new);
+  body.mass = m_new;
+  body.c_B = c_new;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the URDF file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector<std::string>& active_joints,
+                                 const std::map<std::string, double>& held) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(urdf_path, ec))
+    throw InputError(urdf_path, "", "URDF file not found");
+  const std::string text = read_text(urdf_path);
+
+  urdf::ModelInterfaceSharedPtr urdf;
+  std::vector<std::string> messages;
+  {
+    CollectMessages collect;
+    urdf = urdf::parseURDF(text);
+    messages = collect.messages;
+  }
+  if (!urdf) {
+    std::string what = "malformed URDF";
+    for (const std::string& m : messages) what += "; " + m;
+    throw InputError(urdf_path, "", what + " (urdfdom)");
+  }
+
+  // ---- check the joint lists against the file ----
+  std::map<std::string, int> active_index;
+  for (int i = 0; i < static_cast<int>(active_joints.size()); ++i) {
+    const std::string& name = active_joints[i];
+    const urdf::JointConstSharedPtr joint = urdf->getJoint(name);
+    if (!joint) throw InputError(urdf_path, name, "no joint of this name in the URDF (active joint)");
+    if (!is_movable(joint->type))
+      throw InputError(urdf_path, name,
+                       std::string("an active joint must be revolute, continuous or prismatic, this one is ") +
+                           type_name(joint->type));
+    if (!active_index.emplace(name, i).second) throw InputError(urdf_path, name, "active joint listed twice");
+  }
+  for (const auto& [name, value] : held) {
+    const urdf::JointConstSharedPtr joint = urdf->getJoint(name);
+    if (!joint) throw InputError(urdf_path, name, "no joint of this name in the URDF (held joint)");
+    if (active_index.count(name)) throw InputError(urdf_path, name, "joint is both active and held");
+    if (!is_movable(joint->type))
+      throw InputError(urdf_path, name, std::string("only 1-DoF joints can be held, this one is ") + type_name(joint->type));
+    if (!std::isfinite(value)) throw InputError(urdf_path, name, "held value is not finite");
+  }
+
+  RobotModel model;
+  model.urdf_path_ = urdf_path;
+  model.joint_names_ = active_joints;
+  const int nv = static_cast<int>(active_joints.size());
+  model.q_low_.setConstant(nv, -kInf);
+  model.q_high_.setConstant(nv, kInf);
+  model.tau_max_.setConstant(nv, kInf);
+  model.qd_max_.setConstant(nv, kInf);
+
+  // ---- depth-first walk: each link gets (body, X_BL); active joints open new bodies ----
+  struct Visit {
+    urdf::LinkConstSharedPtr link;
+    int body;
+    Transform X_BL;
+  };
+  std::vector<Visit> stack{{urdf->getRoot(), -1, Transform{}}};
+  while (!stack.empty()) {
+    const Visit visit = stack.back();
+    stack.pop_back();
+    const urdf::Link& link = *visit.link;
+
+    model.frame_ids_.emplace(link.name, static_cast<int>(model.frames_.size()));
+    model.frames_.push_back({link.name, visit.body, visit.X_BL.R, visit.X_BL.p});
+
+    if (link.inertial && visit.body >= 0) {
+      // inertia given in the <inertial> frame; into the body: I_B = R I Rᵀ about the centre
+      const urdf::Inertial& in = *link.inertial;
+      const Transform X_BI = visit.X_BL * to_transform(in.origin);
+      Matrix3d I_I;
+      I_I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      add_inertia(model.bodies_[visit.body], in.mass, X_BI.p, X_BI.R * I_I * X_BI.R.transpose());
+    }
+
+    // children pushed in reverse so that the walk visits them in the file's order
+    for (auto it = link.child_joints.rbegin(); it != link.child_joints.rend(); ++it) {
+      const urdf::Joint& joint = **it;
+      const urdf::LinkConstSharedPtr child = urdf->getLink(joint.child_link_name);
+      const Transform X_LJ = to_transform(joint.parent_to_joint_origin_transform);
+      const Vector3d axis = to_vector(joint.axis).normalized();
+      const auto active = active_index.find(joint.name);
+      if (active == active_index.end()) {
+        // fixed or held: the child link joins this body
+        double q_held = 0.0;
+        if (const auto h = held.find(joint.name); h != held.end()) q_held = h->second;
+        stack.push_back({child, visit.body, visit.X_BL * X_LJ * joint_motion(joint.type, axis, q_held)});
+        continue;
+      }
+      // active: a new body whose frame is the joint frame
+      Body body;
+      body.parent = visit.body;
+      body.idx_v = active->second;
+      body.prismatic = joint.type == urdf::Joint::PRISMATIC;
+      const Transform X_PJ = visit.X_BL * X_LJ;
+      body.R_PJ = X_PJ.R;
+      body.p_PJ = X_PJ.p;
+      body.axis_J = axis;
+      body.axis_P = X_PJ.R * axis;
+      body.c_B.setZero();
+      body.I_C_B.setZero();
+      body.joint = joint.name;
+      body.link = child->name;
+      const int i = body.idx_v;
+      if (joint.limits) {
+        if (joint.type != urdf::Joint::CONTINUOUS) {
+          model.q_low_[i] = joint.limits->lower;
+          model.q_high_[i] = joint.limits->upper;
+        }
+        if (joint.limits->effort > 0.0) model.tau_max_[i] = joint.limits->effort;
+        if (joint.limits->velocity > 0.0) model.qd_max_[i] = joint.limits->velocity;
+      }
+      model.bodies_.push_back(std::move(body));
+      stack.push_back({child, static_cast<int>(model.bodies_.size()) - 1, Transform{}});
+    }
+  }
+  return model;
+}
+
+int RobotModel::nv() const { return static_cast<int>(joint_names_.size()); }
+const std::vector<std::string>& RobotModel::joint_names() const { return joint_names_; }
+const VectorXd& RobotModel::q_low() const { return q_low_; }
+const VectorXd& RobotModel::q_high() const { return q_high_; }
+const VectorXd& RobotModel::tau_max() const { return tau_max_; }
+const VectorXd& RobotModel::qd_max() const { return qd_max_; }
+
+bool RobotModel::has_frame(const std::string& name) const { return frame_ids_.count(name) > 0; }
+
+int RobotModel::frame_id(const std::string& name) const {
+  const auto it = frame_ids_.find(name);
+  if (it == frame_ids_.end()) throw InputError(urdf_path_, name, "no link (frame) of this name in the URDF");
+  return it->second;
+}
+
+RobotData::RobotData(const RobotModel& model)
+    : M(MatrixXd::Zero(model.nv(), model.nv())),
+      h(VectorXd::Zero(model.nv())),
+      tau(VectorXd::Zero(model.nv())) {
+  const std::size_t nb = model.bodies().size();
+  R_WB.assign(nb, Matrix3d::Identity());
+  p_WB.assign(nb, Vector3d::Zero());
+  S.assign(nb, Vector6d::Zero());
+  V.assign(nb, Vector6d::Zero());
+  A.assign(nb, Vector6d::Zero());
+  f.assign(nb, Vector6d::Zero());
+  Y.assign(nb, Inertia{});
+  Ycrb.assign(nb, Inertia{});
+  X_WF.assign(model.frames().size(), Isometry3d::Identity());
+}
+
+}  // namespace duet
