@@ -254,6 +254,11 @@ TORSO_LINKS = {
 HEAD_CAMERA_XYZ = (0.12, 0, 0.12)
 
 
+# knee c of the T-N curve (SPEC §1): 0.5 unless a joint says otherwise
+TN_KNEE_DEFAULT = 0.5
+TN_KNEE = {}
+
+
 def mirror_axis(a):
     return (-a[0], a[1], -a[2])
 
@@ -555,7 +560,8 @@ def write_mjcf(urdf_path, home, path):
                         "do not edit " % urdf_rel))
     ET.SubElement(m, "compiler", angle="radian", autolimits="true", inertiafromgeom="false")
     ET.SubElement(m, "option", timestep="0.001", integrator="Euler", cone="pyramidal", gravity="0 0 -9.81")
-    ET.SubElement(m, "size", njmax="3000", nconmax="600")
+    # actuator user data = [q̇_max, c] of the T-N curve (SPEC §1), read by sim's plant
+    ET.SubElement(m, "size", njmax="3000", nconmax="600", nuser_actuator="2")
     visual = ET.SubElement(m, "visual")
     ET.SubElement(visual, "global", offwidth="1280", offheight="720")
     ET.SubElement(visual, "quality", shadowsize="4096")
@@ -685,7 +691,8 @@ def write_mjcf(urdf_path, home, path):
     act = ET.SubElement(m, "actuator")
     for j in actuated:
         ET.SubElement(act, "motor", name=j["name"], joint=j["name"], gear="1", ctrllimited="true",
-                      ctrlrange="%s %s" % (fmt(-j["effort"]), fmt(j["effort"])))
+                      ctrlrange="%s %s" % (fmt(-j["effort"]), fmt(j["effort"])),
+                      user="%s %s" % (fmt(j["velocity"]), fmt(TN_KNEE.get(j["name"], TN_KNEE_DEFAULT))))
     sensor = ET.SubElement(m, "sensor")
     for j in actuated:
         ET.SubElement(sensor, "jointpos", name=j["name"] + "_pos", joint=j["name"])
