@@ -206,3 +206,21 @@ const Frame& Renderer::render(const mjModel* m, mjData* d, const Overlay& overla
 }
 
 }  // namespace duet::sim
+
+namespace duet::sim {
+
+BareRenderLoop::BareRenderLoop(const mjModel* m, const RenderOptions& options)
+    : renderer_(std::make_unique<Renderer>(m, options)), rgb_(std::size_t(options.width) * options.height * 3) {}
+
+BareRenderLoop::~BareRenderLoop() = default;
+
+const std::vector<std::uint8_t>& BareRenderLoop::render(const mjModel* m, mjData* d) {
+  Renderer& r = *renderer_;
+  r.gl_->make_current();  // the benchmark alternates between this loop and a Renderer
+  mjv_updateScene(m, d, &r.option_, &r.perturb_, &r.camera_, mjCAT_ALL, &r.scene_);
+  mjr_render(r.viewport_, &r.scene_, &r.context_);
+  mjr_readPixels(rgb_.data(), nullptr, r.viewport_, &r.context_);
+  return rgb_;
+}
+
+}  // namespace duet::sim

@@ -178,7 +178,8 @@ VideoWriter::VideoWriter(const VideoOptions& options) : options_(options) {
   } else {
     args.insert(args.end(), {"-q:v", "3"});
   }
-  args.insert(args.end(), {"-g", std::to_string(gop), "-pix_fmt", "yuv420p", "-movflags",
+  // each finished fragment goes to disk at once (-flush_packets 1), not when a 32 KiB buffer fills
+  args.insert(args.end(), {"-g", std::to_string(gop), "-pix_fmt", "yuv420p", "-flush_packets", "1", "-movflags",
                            "frag_keyframe+empty_moov+default_base_moof", "-f", "mp4", "-y", options.output.string()});
 
   const pid_t pid = spawn(args, read_end.fd, null.fd, log.fd);

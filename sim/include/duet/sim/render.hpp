@@ -102,6 +102,8 @@ struct Overlay {
 inline constexpr int kGeomsPerMarker = 4;
 
 class Renderer {
+  friend class BareRenderLoop;
+
  public:
   // Throws duet::InputError if the size does not fit the model's off-screen buffer or the camera
   // is not in the model; duet::RuntimeFailure if no OSMesa context can be made.
@@ -140,6 +142,25 @@ class Renderer {
   std::vector<std::uint8_t> row_;  // one row, for flipping GL's bottom-up rows
   long dropped_geoms_ = 0;
   Overlay empty_overlay_;
+};
+
+// The bare MuJoCo render loop that `duet bench render` measures the Renderer against: what
+// MuJoCo's record.cc sample does per frame (mjv_updateScene, mjr_render, mjr_readPixels into a
+// bottom-up buffer), in an OSMesa context of its own, with nothing else: no markers, no overlay,
+// no row flip. Throws like Renderer's constructor.
+class BareRenderLoop {
+ public:
+  BareRenderLoop(const mjModel* m, const RenderOptions& options);
+  ~BareRenderLoop();
+  BareRenderLoop(const BareRenderLoop&) = delete;
+  BareRenderLoop& operator=(const BareRenderLoop&) = delete;
+
+  // One frame of the state in d; returns the bottom-up RGB pixels.
+  const std::vector<std::uint8_t>& render(const mjModel* m, mjData* d);
+
+ private:
+  std::unique_ptr<Renderer> renderer_;  // only for its OSMesa context and MuJoCo scene/context
+  std::vector<std::uint8_t> rgb_;
 };
 
 }  // namespace duet::sim

@@ -60,6 +60,7 @@ class VideoWriter {
   long frames_written() const { return frames_written_; }
   const std::string& codec() const { return codec_; }  // "libx264" or "mpeg4"
   const VideoOptions& options() const { return options_; }
+  pid_t encoder_pid() const { return pid_; }  // -1 once closed
 
  private:
   VideoOptions options_;
