@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   (void)commands;
   // add_qp_commands(commands);  (enabled by the QP work)
   // add_model_commands(commands);  (enabled by the robot-model work)
+  add_render_commands(commands);
 
   try {
     root.parse(argc, argv);
