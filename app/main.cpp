@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   Commands commands{root, bench, exit_code};
   (void)commands;
   // add_qp_commands(commands);  (enabled by the QP work)
-  // add_model_commands(commands);  (enabled by the robot-model work)
+  add_model_commands(commands);
   add_render_commands(commands);
 
   try {

@@ -194,7 +194,7 @@
                                 </body>
                               </body>
                             </body>
-                            <site name="r_ee" pos="0 0.015 -0.12" quat="0.499998 -0.500002 0.5 0.5" size="0.012" rgba="1 0.2 0.2 0.6" group="2" />
+                            <site name="r_ee" pos="0 0.015 -0.12" quat="0.4999981633974483 -0.5000018366025518 0.49999999999662686 0.49999999999662686" size="0.012" rgba="1 0.2 0.2 0.6" group="2" />
                           </body>
                         </body>
                       </body>
@@ -250,7 +250,7 @@
                               <geom pos="-0.012 0 -0.03" type="box" size="0.006 0.0175 0.03" material="mat0" class="visual" name="l_finger_b_visual0" />
                               <geom pos="-0.012 0 -0.03" type="box" size="0.006 0.0175 0.03" class="hand" name="l_finger_b_collision0" />
                             </body>
-                            <site name="l_ee" pos="0 0 -0.16" quat="0.499998 0.500002 0.5 -0.5" size="0.012" rgba="1 0.2 0.2 0.6" group="2" />
+                            <site name="l_ee" pos="0 0 -0.16" quat="0.4999981633974483 0.5000018366025518 0.49999999999662686 -0.49999999999662686" size="0.012" rgba="1 0.2 0.2 0.6" group="2" />
                           </body>
                         </body>
                       </body>

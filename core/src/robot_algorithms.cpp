@@ -58,8 +58,12 @@ inline Matrix3d axis_rotation(const Vector3d& a, double q) {
   return R;
 }
 
-// Body poses X_WB and motion subspaces S for q (the position pass shared by every algorithm).
+void update_inertias(const RobotModel& model, RobotData& data);
+
+// Body poses X_WB, motion subspaces S and inertias in W for q (the position pass shared by every
+// algorithm), skipped when q is the last one placed.
 void update_placements(const RobotModel& model, RobotData& data, const Eigen::Ref<const VectorXd>& q) {
+  if (data.placed && (q.array() == data.q_placed.array()).all()) return;
   const auto& bodies = model.bodies();
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     const RobotModel::Body& b = bodies[i];
@@ -91,6 +95,9 @@ void update_placements(const RobotModel& model, RobotData& data, const Eigen::Re
       data.S[i] << data.p_WB[i].cross(a_W), a_W;
     }
   }
+  update_inertias(model, data);
+  data.q_placed = q;
+  data.placed = true;
 }
 
 // Body inertias in W about its origin: c = p + R c_B, I_O = R I_C Rᵀ + m (|c|² 1 − c cᵀ).
@@ -114,7 +121,6 @@ void update_inertias(const RobotModel& model, RobotData& data) {
 void rnea_pass(const RobotModel& model, RobotData& data, const Eigen::Ref<const VectorXd>& q,
                const Eigen::Ref<const VectorXd>& v, const double* a, VectorXd& tau) {
   update_placements(model, data, q);
-  update_inertias(model, data);
   const auto& bodies = model.bodies();
   Vector6d A_root;
   A_root << -model.gravity, Vector3d::Zero();
@@ -122,16 +128,18 @@ void rnea_pass(const RobotModel& model, RobotData& data, const Eigen::Ref<const 
     const RobotModel::Body& b = bodies[i];
     const double qd = v[b.idx_v];
     const Vector6d& S = data.S[i];
+    Vector6d& V = data.V_rnea[i];
+    Vector6d& A = data.A_rnea[i];
     if (b.parent < 0) {
-      data.V[i] = S * qd;
-      data.A[i] = A_root;
+      V = S * qd;
+      A = A_root;
     } else {
-      data.V[i] = data.V[b.parent] + S * qd;
-      data.A[i] = data.A[b.parent];
+      V = data.V_rnea[b.parent] + S * qd;
+      A = data.A_rnea[b.parent];
     }
-    data.A[i] += cross_motion(data.V[i], S) * qd;
-    if (a) data.A[i] += S * a[b.idx_v];
-    data.f[i] = apply(data.Y[i], data.A[i]) + cross_force(data.V[i], apply(data.Y[i], data.V[i]));
+    A += cross_motion(V, S) * qd;
+    if (a) A += S * a[b.idx_v];
+    data.f[i] = apply(data.Y[i], A) + cross_force(V, apply(data.Y[i], V));
   }
   for (std::size_t k = bodies.size(); k-- > 0;) {
     const RobotModel::Body& b = bodies[k];
@@ -224,7 +232,6 @@ Vector6d frame_acceleration_bias(const RobotModel& model, const RobotData& data,
 void crba(const RobotModel& model, RobotData& data, const Eigen::Ref<const VectorXd>& q) {
   assert(q.size() == model.nv());
   update_placements(model, data, q);
-  update_inertias(model, data);
   const auto& bodies = model.bodies();
   const int nb = static_cast<int>(bodies.size());
   // composite inertias: all in W, so a subtree's is the plain sum (Featherstone Table 6.2)

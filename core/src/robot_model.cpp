@@ -241,8 +241,11 @@ RobotData::RobotData(const RobotModel& model)
   S.assign(nb, Vector6d::Zero());
   V.assign(nb, Vector6d::Zero());
   A.assign(nb, Vector6d::Zero());
+  V_rnea.assign(nb, Vector6d::Zero());
+  A_rnea.assign(nb, Vector6d::Zero());
   f.assign(nb, Vector6d::Zero());
   Y.assign(nb, Inertia{});
+  q_placed.setZero(model.nv());
   Ycrb.assign(nb, Inertia{});
   X_WF.assign(model.frames().size(), Isometry3d::Identity());
 }

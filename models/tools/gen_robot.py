@@ -91,6 +91,15 @@ def fmt_vec(v):
     return " ".join(fmt(c) for c in v)
 
 
+def fmt_exact_vec(v):
+    """Quaternions of frames and inertias at full precision (repr), so that MuJoCo's site and body
+    rotations equal the URDF's rpy to 1e-16, not to the 1e-6 of fmt (core/MuJoCo check, 1e-9)."""
+    def exact(c):
+        text = "0" if c == 0 else repr(float(c))
+        return text[:-2] if text.endswith(".0") else text
+    return " ".join(exact(c) for c in v)
+
+
 # --------------------------------------------------------------------------------------------------
 # primitive shapes: geometry + mass -> inertia about the shape's centre, in the shape's frame
 
@@ -636,7 +645,7 @@ def write_mjcf(urdf_path, home, path):
             attrs["pos"] = fmt_vec(joint["xyz"])
             q = mat_to_quat(rpy_to_mat(joint["rpy"]))
             if abs(q[0] - 1) > 1e-12:
-                attrs["quat"] = fmt_vec(q)
+                attrs["quat"] = fmt_exact_vec(q)
         body = ET.SubElement(parent_el, "body", **attrs)
         if joint is None:
             ET.SubElement(body, "freejoint", name="base")
@@ -646,7 +655,7 @@ def write_mjcf(urdf_path, home, path):
             iattrs = dict(pos=fmt_vec(inertial["xyz"]), mass=fmt(inertial["mass"]),
                           fullinertia=fmt_vec(inertial["I"]))
             if abs(q[0] - 1) > 1e-12:
-                iattrs["quat"] = fmt_vec(q)
+                iattrs["quat"] = fmt_exact_vec(q)
             ET.SubElement(body, "inertial", **iattrs)
         if joint:
             jattrs = dict(name=joint["name"], type="slide" if joint["type"] == "prismatic" else "hinge",
@@ -671,7 +680,7 @@ def write_mjcf(urdf_path, home, path):
         if links[name]["inertial"] or links[name]["visuals"] or children.get(name):
             raise ValueError("%s: fixed link %s must be a bare frame" % (urdf_path, name))
         q = mat_to_quat(rpy_to_mat(joint["rpy"]))
-        ET.SubElement(body, "site", name=name, pos=fmt_vec(joint["xyz"]), quat=fmt_vec(q), size="0.012",
+        ET.SubElement(body, "site", name=name, pos=fmt_vec(joint["xyz"]), quat=fmt_exact_vec(q), size="0.012",
                       rgba="1 0.2 0.2 0.6", group="2")
         if name == "head_rgb":
             # MuJoCo cameras look along their -z with y up: the frame's x axis is the optical axis

@@ -181,6 +181,34 @@ TEST_P(Algorithms, GravityTorqueIsPotentialEnergyGradient) {
   }
 }
 
+// The controller's order: forward_kinematics, then crba and nonlinear_effects, then the frames.
+// The dynamics must leave the kinematics' results alone, and a new q must be placed anew.
+TEST_P(Algorithms, FrameResultsSurviveDynamicsAndNewConfigurationsArePlaced) {
+  const RobotModel m = model();
+  RobotData data(m), fresh(m);
+  RandomState rs(18);
+  for (int sample = 0; sample < 10; ++sample) {
+    const VectorXd q = rs.q(m), v = rs.vec(m.nv()), q2 = rs.q(m), v2 = rs.vec(m.nv());
+    forward_kinematics(m, fresh, q, v);
+    forward_kinematics(m, data, q, v);
+    crba(m, data, q);
+    nonlinear_effects(m, data, q, v2);
+    rnea(m, data, q, v2, rs.vec(m.nv()));
+    for (int frame : frames(m)) {
+      EXPECT_EQ(frame_pose(m, data, frame).matrix(), frame_pose(m, fresh, frame).matrix());
+      EXPECT_EQ(frame_velocity(m, data, frame), frame_velocity(m, fresh, frame));
+      EXPECT_EQ(frame_acceleration_bias(m, data, frame), frame_acceleration_bias(m, fresh, frame));
+    }
+    RobotData other(m);
+    crba(m, data, q2);
+    crba(m, other, q2);
+    EXPECT_EQ(data.M, other.M);
+    nonlinear_effects(m, data, q, v);
+    nonlinear_effects(m, other, q, v);
+    EXPECT_EQ(data.h, other.h);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(TestTrees, Algorithms, ::testing::Values("chain", "tree"));
 
 // Holding a joint folds its child links into the parent body (inertias added exactly); the same

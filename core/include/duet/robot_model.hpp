@@ -99,19 +99,27 @@ struct RobotData {
     Vector3d h = Vector3d::Zero();
     Matrix3d I_O = Matrix3d::Zero();
   };
+  // The position pass (poses, S, inertias in W) is shared: every algorithm redoes it only when
+  // its q differs from the last one (exact comparison), so forward_kinematics + crba +
+  // nonlinear_effects at one q place the bodies once.
   std::vector<Matrix3d> R_WB;   // body orientations
   std::vector<Vector3d> p_WB;   // body origins (= joint origins)
   std::vector<Vector6d> S;      // joint motion subspace, [linear at W's origin; angular], in W
-  std::vector<Vector6d> V;      // body spatial velocity, same convention (after forward_kinematics)
-  std::vector<Vector6d> A;      // spatial acceleration: at q̈ = 0 without gravity after
-                                // forward_kinematics, the RNEA's (with gravity) after rnea
-  std::vector<Vector6d> f;      // RNEA: net spatial force on the subtree, about W's origin
   std::vector<Inertia> Y;       // body inertias in W
+  VectorXd q_placed;            // the q of R_WB, p_WB, S, Y
+  bool placed = false;
+  // forward_kinematics: body spatial velocities and accelerations at q̈ = 0 without gravity
+  std::vector<Vector6d> V;
+  std::vector<Vector6d> A;
+  // RNEA's own (so that crba / rnea leave forward_kinematics' results for the frame functions)
+  std::vector<Vector6d> V_rnea, A_rnea;  // with gravity as a base acceleration
+  std::vector<Vector6d> f;      // net spatial force on the subtree, about W's origin
   std::vector<Inertia> Ycrb;    // composite inertias of the subtrees, in W
   mutable std::vector<Isometry3d> X_WF;  // frame poses, filled on demand by frame_pose()
 };
 
-// Poses and velocities of every body for (q, v). Call before the frame functions below.
+// Poses and velocities of every body for (q, v). Call before the frame functions below (their
+// results stay valid through crba / nonlinear_effects / rnea at the same q).
 // Also stores the bodies' spatial accelerations at q̈ = 0 for frame_acceleration_bias().
 void forward_kinematics(const RobotModel& model, RobotData& data, const Eigen::Ref<const VectorXd>& q,
                         const Eigen::Ref<const VectorXd>& v);
