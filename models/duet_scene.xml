@@ -50,7 +50,7 @@
       <geom name="table_leg3" type="box" size="0.02 0.02 0.355" pos="-0.27 -0.46 0.355" material="table" contype="0" conaffinity="0" />
     </body>
     <camera name="front" pos="2.3 0 1.45" xyaxes="0 1 0 -0.25 0 1" fovy="45" />
-    <camera name="side" pos="0.45 -2.5 1.35" xyaxes="1 0 0 0 0.2 1" fovy="45" />
+    <camera name="side" pos="0.45 -2.9 0.95" xyaxes="1 0 0 0 0.12 1" fovy="45" />
     <body name="base_link">
       <freejoint name="base" />
       <inertial pos="0 0 0.205" mass="56" fullinertia="1.07707 1.48207 1.875 0 0 0" />
@@ -378,6 +378,6 @@
     <framequat name="l_ee_quat" objtype="site" objname="l_ee" />
   </sensor>
   <keyframe>
-    <key name="home" qpos="0 0 0 1 0 0 0 0 0 0 0 0 0.45 -0.067 0.4 0.099 0.111 1.619 0.053 -0.455 -0.05 0.2 0.2 0.2 0.2 0.2 0.2 0.2 0.2 0.3 0.2 0.2 -0.077 0.282 0.122 0.165 1.771 0.079 -0.497 -0.079 0.02 0.02" />
+    <key name="home" qpos="0 0 0 1 0 0 0 0 0 0 0 0 0.6 -0.067 0.4 0.099 0.111 1.619 0.053 -0.455 -0.05 0.2 0.2 0.2 0.2 0.2 0.2 0.2 0.2 0.3 0.2 0.2 -0.077 0.282 0.122 0.165 1.771 0.079 -0.497 -0.079 0.02 0.02" />
   </keyframe>
 </mujoco>

@@ -5,7 +5,7 @@ wheel_right: 0
 torso_yaw: 0
 torso_pitch: 0
 torso_roll: 0
-head_tilt: 0.45
+head_tilt: 0.6
 r_shoulder_yaw: -0.067
 r_shoulder_pitch: 0.4
 r_shoulder_roll: 0.099

@@ -370,7 +370,7 @@ HOME_ARM = {
           "elbow_pitch": 1.771, "forearm_yaw": 0.079, "wrist_pitch": -0.497, "wrist_roll": -0.079},
 }
 HOME_OTHER = {"wheel_left": 0.0, "wheel_right": 0.0, "torso_yaw": 0.0, "torso_pitch": 0.0, "torso_roll": 0.0,
-              "head_tilt": 0.45,
+              "head_tilt": 0.6,
               "r_thumb_rot": 0.3, "r_thumb_mcp": 0.2, "r_thumb_ip": 0.2,
               "r_index_mcp": 0.2, "r_index_pip": 0.2, "r_middle_mcp": 0.2, "r_middle_pip": 0.2,
               "r_ring_mcp": 0.2, "r_ring_pip": 0.2, "r_little_mcp": 0.2, "r_little_pip": 0.2,
@@ -614,7 +614,7 @@ def write_mjcf(urdf_path, home, path):
         ET.SubElement(table, "geom", name="table_leg%d" % i, type="box", size="0.02 0.02 0.355",
                       pos="%s %s 0.355" % (fmt(x), fmt(y)), material="table", contype="0", conaffinity="0")
     ET.SubElement(world, "camera", name="front", pos="2.3 0 1.45", xyaxes="0 1 0 -0.25 0 1", fovy="45")
-    ET.SubElement(world, "camera", name="side", pos="0.45 -2.5 1.35", xyaxes="1 0 0 0 0.2 1", fovy="45")
+    ET.SubElement(world, "camera", name="side", pos="0.45 -2.9 0.95", xyaxes="1 0 0 0 0.12 1", fovy="45")
 
     children = {}
     for j in joints:
