@@ -1,0 +1,114 @@
+#include "robot_setup.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+
+#include "duet/error.hpp"
+#include "paths.hpp"
+
+namespace duet::app {
+
+const std::vector<std::string>& qp_joint_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v{"torso_yaw", "torso_pitch", "torso_roll"};
+    for (const char* side : {"r_", "l_"})
+      for (const char* j : {"shoulder_yaw", "shoulder_pitch", "shoulder_roll", "upper_arm_yaw", "elbow_pitch",
+                            "forearm_yaw", "wrist_pitch", "wrist_roll"})
+        v.push_back(std::string(side) + j);
+    return v;
+  }();
+  return names;
+}
+
+std::map<std::string, double> read_home_pose(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw InputError(path, "", "no such file (home pose)");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1), "",
+                     "bad YAML: " + e.msg);
+  }
+  if (!root.IsMap()) throw InputError(path, "", "expected a map of joint name -> value");
+  std::map<std::string, double> home;
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    const YAML::Mark m = kv.second.Mark();
+    const std::string where = path + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+    double x = 0;
+    const std::string text = kv.second.IsScalar() ? kv.second.Scalar() : "";
+    const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
+    if (text.empty() || ec != std::errc() || p != text.data() + text.size() || !std::isfinite(x))
+      throw InputError(where, key, "expected a finite number (rad or m)");
+    if (!home.emplace(key, x).second) throw InputError(where, key, "duplicate joint");
+  }
+  return home;
+}
+
+RobotSetup RobotSetup::load(const std::string& urdf, const std::string& mjcf, const std::string& home_file) {
+  const std::string urdf_path = data_path(urdf).string();
+  const std::string mjcf_path = data_path(mjcf).string();
+  const std::string home_path = data_path(home_file).string();
+  std::map<std::string, double> home = read_home_pose(home_path);
+  const std::vector<std::string>& qp = qp_joint_names();
+  for (const std::string& j : qp)
+    if (!home.count(j)) throw InputError(home_path, j, "the home pose does not give this joint of the controller");
+
+  std::map<std::string, double> held = home;
+  for (const std::string& j : qp) held.erase(j);
+  RobotSetup r(RobotModel::from_urdf(urdf_path, qp, held), sim::Plant::load(mjcf_path));
+  r.home = home;
+  r.qp_joints = qp;
+  r.qp_set = r.plant.joints(qp);
+  std::vector<std::string> others;
+  for (const std::string& name : r.plant.actuated().names)
+    if (std::find(qp.begin(), qp.end(), name) == qp.end()) others.push_back(name);
+  r.other_set = r.plant.joints(others);
+
+  r.q_home_qp.resize(static_cast<Eigen::Index>(qp.size()));
+  for (std::size_t i = 0; i < qp.size(); ++i) r.q_home_qp[static_cast<Eigen::Index>(i)] = home.at(qp[i]);
+  r.q_home_other.resize(r.other_set.size());
+  for (int i = 0; i < r.other_set.size(); ++i) {
+    const auto it = home.find(others[static_cast<std::size_t>(i)]);
+    r.q_home_other[i] = it == home.end() ? 0.0 : it->second;
+  }
+
+  // the plant at home, at rest
+  r.plant.reset_home();
+  r.plant.set_joint_state(r.qp_set, r.q_home_qp, VectorXd::Zero(r.qp_set.size()));
+  r.plant.set_joint_state(r.other_set, r.q_home_other, VectorXd::Zero(r.other_set.size()));
+
+  // PD gains of the held joints: critically damped at ω on the joint's own diagonal inertia
+  // [NUMERIC] ω = 30 rad/s keeps ω·dt well below 1 at the plant's timestep
+  const mjModel& m = r.plant.model();
+  const mjData& d = r.plant.data();
+  const double omega = 30.0;
+  r.kp_other.resize(r.other_set.size());
+  r.kd_other.resize(r.other_set.size());
+  for (int i = 0; i < r.other_set.size(); ++i) {
+    const int dof = r.other_set.dof_adr[static_cast<std::size_t>(i)];
+    const double inertia = d.qM[m.dof_Madr[dof]];
+    r.kp_other[i] = inertia * omega * omega;
+    r.kd_other[i] = 2.0 * inertia * omega;
+  }
+  r.q_other_.resize(r.other_set.size());
+  r.qd_other_.resize(r.other_set.size());
+  r.tau_other_.resize(r.other_set.size());
+  return r;
+}
+
+void RobotSetup::hold_other_joints() {
+  plant.read_q(other_set, q_other_);
+  plant.read_qd(other_set, qd_other_);
+  const mjData& d = plant.data();
+  for (int i = 0; i < other_set.size(); ++i) {
+    const int dof = other_set.dof_adr[static_cast<std::size_t>(i)];
+    tau_other_[i] = kp_other[i] * (q_home_other[i] - q_other_[i]) - kd_other[i] * qd_other_[i] + d.qfrc_bias[dof];
+  }
+  plant.set_torques(other_set, tau_other_);
+}
+
+}  // namespace duet::app

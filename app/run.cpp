@@ -1,0 +1,463 @@
+#include "run.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "commands.hpp"
+#include "csv_log.hpp"
+#include "duet/error.hpp"
+#include "duet/ik/bimanual_ik.hpp"
+#include "duet/ik/stabilizer.hpp"
+#include "duet/pose_generator.hpp"
+#include "duet/robot_model.hpp"
+#include "duet/sim/plant.hpp"
+#include "duet/so3.hpp"
+#include "paths.hpp"
+#include "robot_setup.hpp"
+#include "stats.hpp"
+
+namespace duet::app {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+constexpr double kRad2Deg = 180.0 / M_PI;
+
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_signal(int sig) { g_signal = sig; }
+
+// SIGINT / SIGTERM stop the loop at the next cycle; the previous handlers come back afterwards.
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_signal = 0;
+    old_int_ = std::signal(SIGINT, on_signal);
+    old_term_ = std::signal(SIGTERM, on_signal);
+  }
+  ~SignalGuard() {
+    std::signal(SIGINT, old_int_);
+    std::signal(SIGTERM, old_term_);
+  }
+
+ private:
+  void (*old_int_)(int);
+  void (*old_term_)(int);
+};
+
+json vec_json(const Vector6d& v) {
+  json a = json::array();
+  for (int i = 0; i < 6; ++i) a.push_back(v[i]);
+  return a;
+}
+// a 6-vector [m, m, m, rad, rad, rad] as reported: [m, m, m, deg, deg, deg]
+Vector6d to_report_units(Vector6d v) {
+  v.tail<3>() *= kRad2Deg;
+  return v;
+}
+
+Isometry3d apply_ref(Isometry3d X, const PoseRef& ref) {
+  X.translation() += ref.offset;
+  X.linear() = so3::exp(ref.rotate) * X.linear();
+  return X;
+}
+
+// The generators of one hand during one phase, anchored to the poses known at the phase's start.
+struct Anchors {
+  Isometry3d home, phase_start, trajectory_start;
+  const Isometry3d& of(PoseRef::Kind k) const {
+    return k == PoseRef::Kind::Home ? home : k == PoseRef::Kind::PhaseStart ? phase_start : trajectory_start;
+  }
+};
+
+std::unique_ptr<PoseGenerator> make_generator(const GeneratorSpec& g, const GeneratorSpec& trajectory,
+                                              const Anchors& a) {
+  using T = GeneratorSpec::Type;
+  const GeneratorSpec& s = g.type == T::Trajectory ? trajectory : g;
+  const Isometry3d X = apply_ref(a.of(s.at.kind), s.at);
+  switch (s.type) {
+    case T::Hold: return std::make_unique<HoldGenerator>(X);
+    case T::Sine: {
+      SineParams p;
+      p.position_amplitude = s.position_amplitude;
+      p.orientation_amplitude = s.orientation_amplitude;
+      p.frequency = s.frequency;
+      p.phase = s.phase;
+      return std::make_unique<SineGenerator>(X, p);
+    }
+    case T::MinJerk: return std::make_unique<MinJerkGenerator>(a.phase_start, X, s.duration);
+    case T::Replay: {
+      std::vector<WristSample> samples = read_wrist_csv(s.file);
+      const Vector3d p0 = samples.front().p;
+      const Quaterniond q0 = samples.front().q;
+      for (WristSample& w : samples) {  // relative to the first sample, scaled, anchored at X
+        w.p = (q0.conjugate() * (w.p - p0)).cwiseProduct(s.scale);
+        w.q = q0.conjugate() * w.q;
+      }
+      return std::make_unique<ReplayGenerator>(std::move(samples), s.filter_time_constant, X);
+    }
+    case T::Trajectory: break;
+  }
+  return std::make_unique<HoldGenerator>(X);
+}
+
+// relative pose of B in A against R*: [R_Aᵀ(p_B − p_A); log(R*ᵀ R_Aᵀ R_B)]   (9), SPEC §2
+Vector6d relative_pose(const Isometry3d& X_A, const Isometry3d& X_B, const Matrix3d& R_star) {
+  Vector6d d;
+  d.head<3>() = X_A.linear().transpose() * (X_B.translation() - X_A.translation());
+  d.tail<3>() = so3::log(R_star.transpose() * X_A.linear().transpose() * X_B.linear());
+  return d;
+}
+
+std::string timestamp() {
+  const std::time_t now = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return buf;
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw RuntimeFailure("cannot write " + path.string());
+}
+
+ik::IKSettings ik_settings(const Scenario& s) {
+  ik::IKSettings st;
+  st.dt = s.dt;
+  st.mode = s.mode == "task" ? ik::Mode::Task : ik::Mode::Constrained;
+  st.bimanual = s.bimanual;
+  st.K = s.K;
+  st.D = s.D;
+  st.W1_primary = s.W1;
+  st.W1_secondary = s.W1;
+  st.W2 = s.W2;
+  st.W3 = s.W3;
+  st.omega_n = s.omega_n;
+  st.xi = s.xi;
+  st.delta_d << s.tolerance_position, s.tolerance_orientation;
+  st.spring_f = s.spring_force;
+  st.spring_k = s.spring_stiffness;
+  if (s.relative_target) {
+    Isometry3d T = Isometry3d::Identity();
+    T.translation() = s.relative_target->head<3>();
+    T.linear() = so3::exp(s.relative_target->tail<3>());
+    st.relative_target = T;
+  }
+  st.exact_orientation_map = s.exact_orientation_map;
+  st.drift = s.drift == "numerical" ? ik::DriftMethod::Numerical : ik::DriftMethod::Analytic;
+  st.lookahead = s.lookahead;
+  st.torque_speed = s.torque_speed;
+  st.torque_include_h = s.torque_include_bias;
+  return st;
+}
+
+}  // namespace
+
+RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
+  // ---- set-up: everything that can be wrong with the input fails here, before the output folder
+  RobotSetup robot = RobotSetup::load(s.urdf, s.mjcf, s.home);
+  ik::BimanualIK ik(robot.model, ik_settings(s));
+  ik.reset(robot.q_home_qp);
+  ik::InverseDynamicsStabilizer stabilizer(robot.model, ik::StabilizerGains::uniform(robot.model.nv(), s.stabilizer_omega));
+  const int n = robot.model.nv();
+
+  RunResult result;
+  result.out_dir = opt.out_dir.empty() ? (fs::path("runs") / (s.name + "-" + timestamp())).string() : opt.out_dir;
+  std::error_code ec;
+  fs::create_directories(result.out_dir, ec);
+  if (ec) throw RuntimeFailure("cannot create the results folder " + result.out_dir + ": " + ec.message());
+  const fs::path out(result.out_dir);
+  write_text(out / "scenario.yaml", s.resolved_yaml());
+
+  // ---- log columns
+  std::vector<std::string> cols{"t", "phase"};
+  const auto add6 = [&](const std::string& p) {
+    for (const char* a : {"x", "y", "z", "rx", "ry", "rz"}) cols.push_back(p + "_" + a);
+  };
+  add6("des_r"), add6("des_l"), add6("ref_r"), add6("ref_l"), add6("meas_r"), add6("meas_l");
+  add6("err_ref"), add6("err_plant"), add6("margin_ref"), add6("margin_plant");
+  for (const char* c : {"qp_status", "outcome", "qp_iterations", "qp_active", "qp_solve_us", "cycle_us"}) cols.push_back(c);
+  for (const std::string& j : robot.qp_joints) cols.push_back("tau_" + j);
+  CsvLog log;
+  log.open((out / "log.csv").string(), cols);
+
+  // ---- run state
+  const Vector6d tol = ik.settings().delta_d;
+  Vector6d max_err_ref = Vector6d::Zero(), max_err_plant = Vector6d::Zero();
+  std::int64_t outside_ref = 0, outside_plant = 0, relaxed = 0, held = 0, cycles = 0;
+  double sq_track = 0.0, max_q_violation_ref = 0.0, max_q_violation_plant = 0.0, max_tn_violation = 0.0;
+  int max_iterations = 0;
+  LogHistogram solve_us, cycle_us;
+  std::string failure;
+  int exit_code = kExitOk;
+
+  VectorXd q(n), qd(n), tau(n), tau_all(robot.plant.actuated().size()), q_other, qd_other;
+  ik::HandTargets targets;
+  std::unique_ptr<PoseGenerator> gen_primary, gen_secondary;
+  std::size_t phase_index = 0;
+  bool entered = false;
+  Isometry3d X_des_A = ik.X_ref_primary(), X_des_B = ik.X_ref_secondary();
+  const Isometry3d X_home_A = ik.X_ref_primary(), X_home_B = ik.X_ref_secondary();
+
+  const auto enter_phase = [&](std::size_t i) {
+    const PhaseSpec& ph = s.phases[i];
+    if (ph.bimanual) ik.set_bimanual(*ph.bimanual);
+    if (ph.mode) ik.set_mode(*ph.mode == "task" ? ik::Mode::Task : ik::Mode::Constrained);
+    if (ph.spring_force) ik.set_spring(*ph.spring_force, ik.settings().spring_k);
+    if (ph.capture_relative_target) ik.capture_relative_target();
+    // anchors: the trajectory's start pose, resolved from the current desired poses
+    Anchors a_A{X_home_A, X_des_A, X_des_A};
+    a_A.trajectory_start = make_generator(s.trajectory, s.trajectory, a_A)->sample(0.0).X;
+    const Isometry3d T = ik.relative_target_spring();
+    Anchors a_B{X_home_B, X_des_B, a_A.trajectory_start * T};
+    gen_primary = make_generator(ph.primary, s.trajectory, a_A);
+    gen_secondary = ph.secondary ? make_generator(*ph.secondary, s.trajectory, a_B)
+                                 : std::make_unique<HoldGenerator>(X_des_B);
+  };
+
+  SignalGuard signals;
+  const bool progress = !opt.quiet && isatty(STDERR_FILENO);
+  const auto wall_start = std::chrono::steady_clock::now();
+  auto last_progress = wall_start;
+  const auto total_cycles = static_cast<std::int64_t>(std::llround(s.duration / s.dt));
+
+  for (std::int64_t k = 0; k < total_cycles; ++k) {
+    if (g_signal) break;
+    const double t = static_cast<double>(k) * s.dt;
+    while (!entered || (phase_index + 1 < s.phases.size() && t >= s.phases[phase_index + 1].start - 1e-12)) {
+      if (entered) ++phase_index;
+      entered = true;
+      enter_phase(phase_index);
+    }
+    const double t_phase = t - s.phases[phase_index].start;
+
+    // desired poses, Fig. 3(a)
+    const PoseSample sa = gen_primary->sample(t_phase);
+    targets.X_des_primary = sa.X;
+    targets.V_des_primary = sa.V;
+    if (ik.settings().bimanual) {
+      targets.X_des_secondary = ik.X_des_secondary_used();
+    } else {
+      const PoseSample sb = gen_secondary->sample(t_phase);
+      targets.X_des_secondary = sb.X;
+      targets.V_des_secondary = sb.V;
+    }
+    X_des_A = sa.X;
+
+    // IK, Fig. 3(b)
+    const ik::CycleReport& rep = ik.step(targets);
+    X_des_B = ik.settings().bimanual ? ik.X_des_secondary_used() : targets.X_des_secondary;
+
+    // stabilizer, Fig. 3(c), on the measured state; other joints hold
+    robot.plant.read_q(robot.qp_set, q);
+    robot.plant.read_qd(robot.qp_set, qd);
+    stabilizer.compute(ik.q_ref(), ik.qd_ref(), ik.qdd_ref(), q, qd, tau);
+    if (!tau.allFinite()) {
+      failure = "non-finite torque from the stabilizer at t = " + std::to_string(t) + " s";
+      exit_code = kExitRuntimeFailure;
+      break;
+    }
+    robot.hold_other_joints();
+    robot.plant.set_torques(robot.qp_set, tau);
+    const sim::StepStatus st = robot.plant.step(s.substeps);
+    if (!st.ok()) {
+      failure = sim::describe(st);
+      exit_code = kExitRuntimeFailure;
+      break;
+    }
+
+    // measurements after the step (time t + dt), in the base frame (the controller's W)
+    const Isometry3d X_A = robot.plant.hand_pose_base(sim::Hand::right);
+    const Isometry3d X_B = robot.plant.hand_pose_base(sim::Hand::left);
+    const Matrix3d& R_star = ik.relative_target().linear();
+    const Vector6d d_low = ik.d_low(), d_high = ik.d_high();
+    const Vector6d center = 0.5 * (d_low + d_high);
+    const Vector6d d_ref = ik.d();
+    const Vector6d d_plant = relative_pose(X_A, X_B, R_star);
+    const Vector6d err_ref = d_ref - center, err_plant = d_plant - center;
+    const Vector6d margin_ref = (d_ref - d_low).cwiseMin(d_high - d_ref);
+    const Vector6d margin_plant = (d_plant - d_low).cwiseMin(d_high - d_plant);
+    const bool bimanual_on = ik.settings().bimanual;
+    if (bimanual_on) {
+      max_err_ref = max_err_ref.cwiseMax(err_ref.cwiseAbs());
+      max_err_plant = max_err_plant.cwiseMax(err_plant.cwiseAbs());
+      outside_ref += margin_ref.minCoeff() < 0.0;
+      outside_plant += margin_plant.minCoeff() < 0.0;
+    }
+    relaxed += rep.outcome == ik::CycleOutcome::Relaxed;
+    held += rep.outcome == ik::CycleOutcome::Held;
+    max_iterations = std::max(max_iterations, rep.iterations);
+    solve_us.add(rep.solve_time_us);
+    cycle_us.add(rep.cycle_time_us);
+    sq_track += (X_A.translation() - sa.X.translation()).squaredNorm();
+    robot.plant.read_q(robot.qp_set, q);
+    const VectorXd& ql = robot.model.q_low();
+    const VectorXd& qh = robot.model.q_high();
+    max_q_violation_ref = std::max({max_q_violation_ref, (ql - ik.q_ref()).maxCoeff(), (ik.q_ref() - qh).maxCoeff()});
+    max_q_violation_plant = std::max({max_q_violation_plant, (ql - q).maxCoeff(), (q - qh).maxCoeff()});
+    ++cycles;
+
+    if (k % s.log_every == 0) {
+      log.value(t + s.dt);
+      log.value(static_cast<int>(phase_index));
+      const auto pose6 = [&](const Isometry3d& X) {
+        log.values(X.translation());
+        log.values(so3::log(X.linear()));
+      };
+      pose6(sa.X), pose6(X_des_B), pose6(ik.X_ref_primary()), pose6(ik.X_ref_secondary()), pose6(X_A), pose6(X_B);
+      log.values(err_ref), log.values(err_plant), log.values(margin_ref), log.values(margin_plant);
+      log.value(static_cast<int>(rep.status));
+      log.value(static_cast<int>(rep.outcome));
+      log.value(rep.iterations);
+      log.value(rep.active_rows + rep.active_bounds);
+      log.value(rep.solve_time_us);
+      log.value(rep.cycle_time_us);
+      log.values(tau);
+      if (!log.end_row()) {
+        failure = "cannot write the log (disk full?)";
+        exit_code = kExitRuntimeFailure;
+        break;
+      }
+    }
+    if (progress && (k & 255) == 0) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_progress > std::chrono::milliseconds(500)) {
+        last_progress = now;
+        const double wall = std::chrono::duration<double>(now - wall_start).count();
+        std::fprintf(stderr, "\r%s  t = %7.2f / %.2f s  (%.1fx real time)  ", s.name.c_str(), t, s.duration, t / wall);
+      }
+    }
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if (progress) std::fprintf(stderr, "\n");
+  const bool log_ok = log.flush();
+  log.close();
+  if (!log_ok && exit_code == kExitOk) {
+    failure = "cannot write the log (disk full?)";
+    exit_code = kExitRuntimeFailure;
+  }
+
+  // ---- summary
+  const double simulated = static_cast<double>(cycles) * s.dt;
+  json& sm = result.summary;
+  sm["scenario"] = s.name;
+  sm["mode"] = std::string(ik::to_string(ik.settings().mode));
+  sm["duration_s"] = simulated;
+  sm["cycles"] = cycles;
+  sm["wall_s"] = wall_s;
+  sm["realtime_factor"] = wall_s > 0 ? simulated / wall_s : 0.0;
+  sm["tolerance"] = vec_json(to_report_units(tol));
+  sm["relative_error"]["reference"]["max_abs"] = vec_json(to_report_units(max_err_ref));
+  sm["relative_error"]["plant"]["max_abs"] = vec_json(to_report_units(max_err_plant));
+  sm["samples_outside_band"]["reference"] = outside_ref;
+  sm["samples_outside_band"]["plant"] = outside_plant;
+  sm["qp"]["solve_us"] = {{"median", solve_us.quantile(0.5)}, {"p99", solve_us.quantile(0.99)}, {"max", solve_us.max()}};
+  sm["qp"]["cycle_us"] = {{"median", cycle_us.quantile(0.5)}, {"p99", cycle_us.quantile(0.99)}, {"max", cycle_us.max()}};
+  sm["qp"]["infeasible_cycles"] = relaxed + held;
+  sm["qp"]["relaxed_cycles"] = relaxed;
+  sm["qp"]["held_cycles"] = held;
+  sm["qp"]["max_iterations"] = max_iterations;
+  sm["tracking"]["primary_rms_position"] = cycles ? std::sqrt(sq_track / static_cast<double>(cycles)) : 0.0;
+  sm["joint_limits"]["max_violation_reference"] = std::max(0.0, max_q_violation_ref);
+  sm["joint_limits"]["max_violation_plant"] = std::max(0.0, max_q_violation_plant);
+  (void)max_tn_violation;
+  sm["interrupted"] = g_signal != 0;
+  sm["failure"] = failure.empty() ? json(nullptr) : json(failure);
+
+  bool all_pass = evaluate_expectations(s, sm);
+  if (g_signal) exit_code = g_signal == SIGINT ? kExitSigint : kExitSigterm;
+  else if (exit_code == kExitOk && !all_pass) exit_code = kExitExpectFailed;
+  sm["exit_code"] = exit_code;
+  write_text(out / "summary.json", sm.dump(2) + "\n");
+  result.exit_code = exit_code;
+  return result;
+}
+
+bool evaluate_expectations(const Scenario& s, json& summary) {
+  const auto lookup = [&](const std::string& path) -> const json* {
+    const json* node = &summary;
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t dot = path.find('.', start);
+      const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+      if (!node->is_object() || !node->contains(key)) return nullptr;
+      node = &(*node)[key];
+      if (dot == std::string::npos) return node;
+      start = dot + 1;
+    }
+  };
+  const auto as_values = [](const json& j, std::vector<double>& out) {
+    out.clear();
+    if (j.is_number() || j.is_boolean()) out.push_back(j.is_boolean() ? (j.get<bool>() ? 1.0 : 0.0) : j.get<double>());
+    else if (j.is_array())
+      for (const json& x : j)
+        if (x.is_number()) out.push_back(x.get<double>());
+        else return false;
+    else return false;
+    return true;
+  };
+  json verdict = json::array();
+  bool all = true;
+  std::vector<double> lhs, rhs;
+  for (const Expectation& e : s.expect) {
+    json line{{"expect", e.text}, {"where", e.where}};
+    bool pass = false;
+    std::string note;
+    const json* m = lookup(e.metric);
+    if (!m || !as_values(*m, lhs)) {
+      note = "no figure '" + e.metric + "' in the summary";
+    } else {
+      line["value"] = *m;
+      rhs = e.rhs_values;
+      if (!e.rhs_name.empty()) {
+        const json* r = lookup(e.rhs_name);
+        std::vector<double> base;
+        if (!r || !as_values(*r, base)) {
+          note = "no figure '" + e.rhs_name + "' in the summary";
+          rhs.clear();
+        } else {
+          if (rhs.empty()) rhs.assign(base.size(), 0.0);
+          if (rhs.size() == 1) rhs.assign(base.size(), rhs[0]);
+          if (base.size() == 1) base.assign(rhs.size(), base[0]);
+          if (rhs.size() != base.size()) {
+            note = "sizes differ";
+            rhs.clear();
+          } else {
+            for (std::size_t i = 0; i < rhs.size(); ++i) rhs[i] += base[i];
+          }
+        }
+      }
+      if (!rhs.empty()) {
+        line["bound"] = rhs;
+        if (rhs.size() == 1) rhs.assign(lhs.size(), rhs[0]);
+        if (rhs.size() != lhs.size()) {
+          note = "the figure has " + std::to_string(lhs.size()) + " values, the bound " + std::to_string(rhs.size());
+        } else {
+          pass = true;
+          for (std::size_t i = 0; i < lhs.size(); ++i) {
+            const double a = lhs[i], b = rhs[i];
+            const bool ok = e.op == "<" ? a < b : e.op == "<=" ? a <= b : e.op == ">" ? a > b
+                          : e.op == ">=" ? a >= b : e.op == "==" ? a == b : a != b;
+            pass = pass && ok;
+          }
+        }
+      }
+    }
+    line["pass"] = pass;
+    if (!note.empty()) line["note"] = note;
+    all = all && pass;
+    verdict.push_back(line);
+  }
+  summary["verdict"] = verdict;
+  summary["pass"] = all;
+  return all;
+}
+
+}  // namespace duet::app

@@ -1,0 +1,44 @@
+#pragma once
+// `duet run`: the closed loop of one scenario (SPEC §2, §5).
+//
+//   every control period dt:
+//     phase switches (generators, bimanual on/off, mode, spring) at their start times
+//     x_des, ẋ_des  <- the phase's pose generators                        Fig. 3(a)
+//     q̈_ref, q̇_ref, q_ref <- BimanualIK::step(x_des)                      Fig. 3(b)
+//     τ <- stabilizer(q_ref, q̇_ref, q̈_ref; measured q, q̇)                Fig. 3(c)
+//     other joints (wheels, head, hand, gripper): PD / velocity loops
+//     plant: `substeps` MuJoCo steps with τ through the T-N curve
+//     log row; running statistics
+//
+// The results folder gets scenario.yaml (resolved), log.csv, summary.json. A run that fails or is
+// interrupted still writes its log (flushed) and its summary.
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "scenario.hpp"
+
+namespace duet::app {
+
+struct RunOptions {
+  std::string out_dir;     // empty: runs/<name>-<YYYYmmdd-HHMMSS>
+  bool quiet = false;      // no progress line
+  std::string dump_qp_dir; // when set: every QP as one JSON line of DIR/qp.jsonl
+};
+
+struct RunResult {
+  int exit_code = 0;  // SPEC §8
+  std::string out_dir;
+  nlohmann::json summary;
+};
+
+// Runs `scenario`. Set-up errors throw InputError; everything after set-up is reported through the
+// summary and the exit code.
+RunResult run_scenario(const Scenario& scenario, const RunOptions& options);
+
+// Evaluates the scenario's expect: lines against a summary; writes summary["verdict"] and returns
+// true when every line holds.
+bool evaluate_expectations(const Scenario& scenario, nlohmann::json& summary);
+
+}  // namespace duet::app
