@@ -230,8 +230,8 @@ void BimanualIK::build_objective(const HandTargets& desired) {
   problem_.H.noalias() = J_.transpose() * WJ_;
   problem_.H.diagonal().array() += s.W2 + s.W3;
   qdd_posture_ = s.posture_kp * (q_home_ - q_ref_) - s.posture_kd * qd_ref_;
-  problem_.g.noalias() = -(WJ_.transpose() * rhs_);
-  problem_.g -= s.W2 * qdd_ref_ + s.W3 * qdd_posture_;
+  problem_.g = -s.W2 * qdd_ref_ - s.W3 * qdd_posture_;
+  problem_.g.noalias() -= WJ_.transpose() * rhs_;
 }
 
 void BimanualIK::build_constraints() {

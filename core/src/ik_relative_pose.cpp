@@ -50,8 +50,11 @@ void RelativePoseKinematics::compute(const RobotModel& model, const RobotData& d
   const Vector3d r = X_WB_.translation() - X_WA_.translation();  // p_B − p_A in W
 
   // (17): X = diag(R_Aᵀ, R_Aᵀ) [−J_A J_B]; with one shared q this is diag(R_Aᵀ, R_Aᵀ)(J_B − J_A)
-  X_.topRows<3>().noalias() = R_A.transpose() * (J_B_.topRows<3>() - J_A_.topRows<3>());
-  X_.bottomRows<3>().noalias() = R_A.transpose() * (J_B_.bottomRows<3>() - J_A_.bottomRows<3>());
+  // (two products each: a product of a difference would evaluate it into a heap temporary)
+  X_.topRows<3>().noalias() = R_A.transpose() * J_B_.topRows<3>();
+  X_.topRows<3>().noalias() -= R_A.transpose() * J_A_.topRows<3>();
+  X_.bottomRows<3>().noalias() = R_A.transpose() * J_B_.bottomRows<3>();
+  X_.bottomRows<3>().noalias() -= R_A.transpose() * J_A_.bottomRows<3>();
   // (18): Y = [rows ((p_B − p_A) ×_i r_A,i)ᵀ; 0] ʷJ_A,0, r_A,i the columns of R_A (12)-(15)
   Matrix3d P;
   for (int i = 0; i < 3; ++i) P.row(i) = r.cross(R_A.col(i)).transpose();

@@ -1,0 +1,231 @@
+// The control cycle's contract: no heap allocation once warmed up, run-time switches without a jump,
+// infeasible QPs relaxed, bad input held (never NaN), the discrete-time rows neutral far from bounds.
+#define EIGEN_RUNTIME_NO_MALLOC  // every TU of test_ik agrees on Eigen's allocation check
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <limits>
+#include <numbers>
+
+#include "duet/error.hpp"
+#include "duet/ik/bimanual_ik.hpp"
+#include "duet/ik/stabilizer.hpp"
+#include "duet/so3.hpp"
+#include "ik_test_util.hpp"
+
+// Counting allocator: the library is compiled without EIGEN_RUNTIME_NO_MALLOC, so Eigen's check sees
+// only this file's code; every heap allocation of the process (Eigen, std::vector, new) goes through
+// malloc/calloc/realloc/posix_memalign/aligned_alloc, counted here while g_counting is set.
+extern "C" void* __libc_malloc(size_t);
+extern "C" void* __libc_calloc(size_t, size_t);
+extern "C" void* __libc_realloc(void*, size_t);
+extern "C" void* __libc_memalign(size_t, size_t);
+namespace {
+bool g_counting = false;
+long g_allocations = 0;
+}  // namespace
+extern "C" void* malloc(size_t n) {
+  if (g_counting) ++g_allocations;
+  return __libc_malloc(n);
+}
+extern "C" void* calloc(size_t n, size_t s) {
+  if (g_counting) ++g_allocations;
+  return __libc_calloc(n, s);
+}
+extern "C" void* realloc(void* p, size_t n) {
+  if (g_counting) ++g_allocations;
+  return __libc_realloc(p, n);
+}
+extern "C" int posix_memalign(void** p, size_t a, size_t n) {
+  if (g_counting) ++g_allocations;
+  *p = __libc_memalign(a, n);
+  return *p ? 0 : 12;  // ENOMEM
+}
+extern "C" void* aligned_alloc(size_t a, size_t n) {
+  if (g_counting) ++g_allocations;
+  return __libc_memalign(a, n);
+}
+
+namespace duet::ik {
+namespace {
+
+using test::duet_model;
+constexpr double kPi = std::numbers::pi;
+
+// a slow circle of the primary hand around its home pose
+HandTargets circle(const Isometry3d& X_home, double t, double radius) {
+  const double w = 2.0 * kPi * 0.2;
+  HandTargets h;
+  h.X_des_primary = X_home;
+  h.X_des_primary.translation() += radius * Vector3d(0.0, std::cos(w * t) - 1.0, std::sin(w * t));
+  h.V_des_primary.setZero();
+  h.V_des_primary.head<3>() = radius * w * Vector3d(0.0, -std::sin(w * t), std::cos(w * t));
+  return h;
+}
+
+TEST(Cycle, CycleDoesNotAllocate) {
+  const RobotModel& m = duet_model();
+  for (const DriftMethod drift : {DriftMethod::Analytic, DriftMethod::Numerical}) {
+    IKSettings settings;
+    settings.drift = drift;
+    BimanualIK ik(m, settings);
+    ik.reset(test::home_q());
+    InverseDynamicsStabilizer stabilizer(m, StabilizerGains::uniform(m.nv(), 60.0));
+    VectorXd tau(m.nv()), q = test::home_q(), qd = VectorXd::Zero(m.nv());
+    const Isometry3d X_home = ik.X_ref_primary();
+    // warm up, through both modes and the relaxed path (a spring pulling far out of reach)
+    for (int k = 0; k < 200; ++k) ik.step(circle(X_home, k * 1e-3, 0.3));
+    ik.set_mode(Mode::Task);
+    for (int k = 0; k < 50; ++k) ik.step(circle(X_home, k * 1e-3, 0.3));
+    ik.set_mode(Mode::Constrained);
+    Vector6d f = Vector6d::Zero();
+    f[0] = 1e4;  // f/k = 10 m
+    ik.set_spring(f, Vector6d::Constant(1e3));
+    ik.step(circle(X_home, 0.0, 0.3));
+    ik.set_spring(Vector6d::Zero(), Vector6d::Constant(1e3));
+
+    int relaxed = 0;
+    g_allocations = 0;
+    g_counting = true;
+    Eigen::internal::set_is_malloc_allowed(false);
+    for (int k = 0; k < 500; ++k) {
+      const CycleReport& r = ik.step(circle(X_home, 0.25 + k * 1e-3, 0.3));
+      relaxed += r.outcome == CycleOutcome::Relaxed;
+      stabilizer.compute(ik.q_ref(), ik.qd_ref(), ik.qdd_ref(), q, qd, tau);
+    }
+    Eigen::internal::set_is_malloc_allowed(true);
+    g_counting = false;
+    EXPECT_EQ(g_allocations, 0);
+  }
+}
+
+TEST(Cycle, RunTimeSwitchesKeepReferenceContinuous) {
+  // mode, bimanual state, tolerance and spring switched between cycles: q_ref and q̇_ref continue
+  // from where they were (the cycle only integrates), the band holds at every sample in constrained
+  // mode, and q̈ stays within what the T-N rows allow (no solver failure)
+  const RobotModel& m = duet_model();
+  IKSettings settings;
+  BimanualIK ik(m, settings);
+  ik.reset(test::home_q());
+  const Isometry3d X_home = ik.X_ref_primary();
+  const Isometry3d X_home_B = ik.X_ref_secondary();
+  double worst_jump = 0.0, worst_excess = -1.0;
+  int not_solved = 0;
+  double t = 0.0;
+  auto run = [&](int steps, bool check_band) {
+    for (int k = 0; k < steps; ++k, t += settings.dt) {
+      HandTargets h = circle(X_home, t, 0.05);
+      h.X_des_secondary = X_home_B;
+      const VectorXd q0 = ik.q_ref(), qd0 = ik.qd_ref();
+      const CycleReport& r = ik.step(h);
+      not_solved += r.outcome != CycleOutcome::Solved;
+      // the integrator's own step: no other change of the reference
+      const VectorXd q_expected = q0 + settings.dt * qd0 + 0.5 * settings.dt * settings.dt * ik.qdd_ref();
+      worst_jump = std::max(worst_jump, (ik.q_ref() - q_expected).cwiseAbs().maxCoeff());
+      if (check_band)
+        worst_excess = std::max({worst_excess, (ik.d() - ik.d_high()).maxCoeff(), (ik.d_low() - ik.d()).maxCoeff()});
+    }
+  };
+  run(1000, true);
+  ik.set_mode(Mode::Task);
+  run(1000, false);
+  ik.set_bimanual(false);  // each hand its own target
+  run(1000, false);
+  ik.set_bimanual(true);
+  ik.set_mode(Mode::Constrained);
+  run(1000, false);  // the band may be re-entered here (the damper pulls back)
+  Vector6d tol;
+  tol << 0.01, 0.01, 0.01, kPi / 180, kPi / 180, kPi / 180;
+  ik.set_tolerance(tol);
+  run(1000, false);
+  run(1000, true);
+  Vector6d f = Vector6d::Zero(), k = Vector6d::Constant(1e3);
+  f[1] = 3.0;  // 3 mm along y of the primary hand
+  ik.set_spring(f, k);
+  run(2000, true);
+  EXPECT_EQ(not_solved, 0);
+  EXPECT_LT(worst_jump, 1e-15);
+  EXPECT_LE(worst_excess, 0.0);
+  // the spring moved the band and the reference followed it
+  EXPECT_NEAR(ik.d_low()[1] + tol[1], ik.relative_target().translation()[1] + 3e-3, 1e-15);
+}
+
+TEST(Cycle, InfeasibleQPIsRelaxedAndRecovers) {
+  // a spring asking for the hands 10 m further apart: the damper wants d̈ ≈ ω_n² · 10 m, beyond the
+  // T-N limits, so the QP is infeasible; the slack QP gives the least violation and the cycle goes on
+  const RobotModel& m = duet_model();
+  BimanualIK ik(m, IKSettings{});
+  ik.reset(test::home_q());
+  const Isometry3d X_home = ik.X_ref_primary();
+  Vector6d f = Vector6d::Zero();
+  f[0] = 1e4;
+  ik.set_spring(f, Vector6d::Constant(1e3));
+  const CycleReport& r = ik.step(circle(X_home, 0.0, 0.0));
+  EXPECT_EQ(r.status, qp::Status::Infeasible);
+  EXPECT_EQ(r.outcome, CycleOutcome::Relaxed);
+  EXPECT_EQ(r.relaxed_status, qp::Status::Optimal);
+  EXPECT_GT(r.max_slack, 1.0);
+  EXPECT_TRUE(ik.qdd_ref().allFinite());
+  ik.set_spring(Vector6d::Zero(), Vector6d::Constant(1e3));
+  int solved = 0;
+  for (int k = 0; k < 500; ++k) solved += ik.step(circle(X_home, 0.0, 0.0)).outcome == CycleOutcome::Solved;
+  EXPECT_EQ(solved, 500);
+}
+
+TEST(Cycle, NaNTargetIsHeldNeverEmitted) {
+  const RobotModel& m = duet_model();
+  BimanualIK ik(m, IKSettings{});
+  ik.reset(test::home_q());
+  const Isometry3d X_home = ik.X_ref_primary();
+  for (int k = 0; k < 100; ++k) ik.step(circle(X_home, k * 1e-3, 0.1));
+  const VectorXd qd_before = ik.qd_ref();
+  HandTargets bad = circle(X_home, 0.1, 0.1);
+  bad.X_des_primary.translation().x() = std::numeric_limits<double>::quiet_NaN();
+  const CycleReport& r = ik.step(bad);
+  EXPECT_EQ(r.outcome, CycleOutcome::Held);
+  EXPECT_TRUE(ik.q_ref().allFinite());
+  EXPECT_TRUE(ik.qd_ref().allFinite());
+  // hold: q̈ = −hold_damping q̇_ref
+  EXPECT_LT((ik.qdd_ref() + IKSettings{}.hold_damping * qd_before).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(ik.step(circle(X_home, 0.101, 0.1)).outcome, CycleOutcome::Solved);
+}
+
+TEST(Cycle, LookaheadChangesNothingFarFromBounds) {
+  // a 5 cm circle keeps d millimetres inside the band; with and without the discrete-time rows
+  // (look-ahead and margin) the references agree to the last bit
+  const RobotModel& m = duet_model();
+  IKSettings with, without;
+  without.lookahead = false;
+  without.band_margin.setZero();
+  BimanualIK a(m, with), b(m, without);
+  a.reset(test::home_q());
+  b.reset(test::home_q());
+  const Isometry3d X_home = a.X_ref_primary();
+  double worst = 0.0, closest = 1.0;
+  for (int k = 0; k < 5000; ++k) {
+    const HandTargets h = circle(X_home, k * 1e-3, 0.05);
+    a.step(h);
+    b.step(h);
+    worst = std::max(worst, (a.qdd_ref() - b.qdd_ref()).cwiseAbs().maxCoeff());
+    closest = std::min(closest, a.margin().minCoeff());
+  }
+  EXPECT_GT(closest, 1e-4);  // far from the bounds throughout
+  EXPECT_EQ(worst, 0.0);
+}
+
+TEST(Cycle, SettingsAreCheckedAtSetUp) {
+  const RobotModel& m = duet_model();
+  BimanualIK ik(m, IKSettings{});
+  IKSettings bad;
+  bad.spring_k[2] = 0.0;
+  EXPECT_THROW(ik.set_settings(bad), InputError);
+  bad = IKSettings{};
+  bad.W2 = bad.W3 = 0.0;
+  EXPECT_THROW(ik.set_settings(bad), InputError);
+  bad = IKSettings{};
+  bad.frame_primary = "no_such_frame";
+  EXPECT_THROW(BimanualIK(m, bad), InputError);
+}
+
+}  // namespace
+}  // namespace duet::ik
