@@ -856,7 +856,7 @@
     <child link="torso_lower" />
     <origin xyz="0 0 0.34" rpy="0 0 0" />
     <axis xyz="0 0 1" />
-    <limit effort="150" velocity="2" lower="-1.2" upper="1.2" />
+    <limit effort="150" velocity="2" lower="-0.8" upper="0.8" />
     <dynamics damping="1" friction="0.2" />
   </joint>
   <joint name="torso_pitch" type="revolute">
@@ -864,7 +864,7 @@
     <child link="torso_pitch_link" />
     <origin xyz="0 0 0.36" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit effort="300" velocity="1.5" lower="-0.35" upper="0.8" />
+    <limit effort="300" velocity="1.5" lower="-0.15" upper="0.25" />
     <dynamics damping="1" friction="0.2" />
   </joint>
   <joint name="torso_roll" type="revolute">
@@ -872,7 +872,7 @@
     <child link="chest" />
     <origin xyz="0 0 0" rpy="0 0 0" />
     <axis xyz="1 0 0" />
-    <limit effort="300" velocity="1.5" lower="-0.35" upper="0.35" />
+    <limit effort="300" velocity="1.5" lower="-0.2" upper="0.2" />
     <dynamics damping="1" friction="0.2" />
   </joint>
   <joint name="head_tilt" type="revolute">
@@ -893,7 +893,7 @@
     <child link="r_girdle" />
     <origin xyz="0 -0.1 0.5" rpy="0 0 0" />
     <axis xyz="0 0 1" />
-    <limit effort="100" velocity="2" lower="-0.6" upper="0.6" />
+    <limit effort="100" velocity="2" lower="-0.3" upper="0.3" />
     <dynamics damping="0.5" friction="0.1" />
   </joint>
   <joint name="r_shoulder_pitch" type="revolute">
@@ -1050,7 +1050,7 @@
     <child link="l_girdle" />
     <origin xyz="0 0.1 0.5" rpy="0 0 0" />
     <axis xyz="0 0 -1" />
-    <limit effort="100" velocity="2" lower="-0.6" upper="0.6" />
+    <limit effort="100" velocity="2" lower="-0.3" upper="0.3" />
     <dynamics damping="0.5" friction="0.1" />
   </joint>
   <joint name="l_shoulder_pitch" type="revolute">

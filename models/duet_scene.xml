@@ -74,15 +74,15 @@
       </body>
       <body name="torso_lower" pos="0 0 0.34">
         <inertial pos="0 0 0.18" mass="6" fullinertia="0.07215 0.07215 0.0147 0 0 0" />
-        <joint name="torso_yaw" type="hinge" axis="0 0 1" damping="1" frictionloss="0.2" limited="true" range="-1.2 1.2" />
+        <joint name="torso_yaw" type="hinge" axis="0 0 1" damping="1" frictionloss="0.2" limited="true" range="-0.8 0.8" />
         <geom pos="0 0 0.18" type="cylinder" size="0.07 0.18" material="mat1" class="visual" name="torso_lower_visual0" />
         <body name="torso_pitch_link" pos="0 0 0.36">
           <inertial pos="0 0 0" mass="1.5" fullinertia="0.0050375 0.003675 0.0050375 0 0 8.34291e-20" />
-          <joint name="torso_pitch" type="hinge" axis="0 1 0" damping="1" frictionloss="0.2" limited="true" range="-0.35 0.8" />
+          <joint name="torso_pitch" type="hinge" axis="0 1 0" damping="1" frictionloss="0.2" limited="true" range="-0.15 0.25" />
           <geom pos="0 0 0" quat="0.707105 0.707108 0 0" type="cylinder" size="0.07 0.08" material="mat0" class="visual" name="torso_pitch_link_visual0" />
           <body name="chest" pos="0 0 0">
             <inertial pos="0 0 0.288621" mass="14.5" fullinertia="0.391209 0.323542 0.202373 0 0 0" />
-            <joint name="torso_roll" type="hinge" axis="1 0 0" damping="1" frictionloss="0.2" limited="true" range="-0.35 0.35" />
+            <joint name="torso_roll" type="hinge" axis="1 0 0" damping="1" frictionloss="0.2" limited="true" range="-0.2 0.2" />
             <geom pos="0 0 0.28" type="box" size="0.12 0.17 0.22" material="mat3" class="visual" name="chest_visual0" />
             <geom pos="0 0 0.53" type="cylinder" size="0.035 0.03" material="mat0" class="visual" name="chest_visual1" />
             <body name="head" pos="0 0 0.56">
@@ -95,7 +95,7 @@
             </body>
             <body name="r_girdle" pos="0 -0.1 0.5">
               <inertial pos="0 -0.05 0" mass="1.2" fullinertia="0.00225 0.00162 0.00225 0 0 0" />
-              <joint name="r_shoulder_yaw" type="hinge" axis="0 0 1" damping="0.5" frictionloss="0.1" limited="true" range="-0.6 0.6" />
+              <joint name="r_shoulder_yaw" type="hinge" axis="0 0 1" damping="0.5" frictionloss="0.1" limited="true" range="-0.3 0.3" />
               <geom pos="0 -0.05 0" type="box" size="0.045 0.06 0.045" material="mat3" class="visual" name="r_girdle_visual0" />
               <body name="r_shoulder_link" pos="0 -0.1 0">
                 <inertial pos="0 0 0" mass="1" fullinertia="0.00144 0.00144 0.00144 0 0 0" />
@@ -205,7 +205,7 @@
             </body>
             <body name="l_girdle" pos="0 0.1 0.5">
               <inertial pos="0 0.05 0" mass="1.2" fullinertia="0.00225 0.00162 0.00225 0 0 0" />
-              <joint name="l_shoulder_yaw" type="hinge" axis="0 0 -1" damping="0.5" frictionloss="0.1" limited="true" range="-0.6 0.6" />
+              <joint name="l_shoulder_yaw" type="hinge" axis="0 0 -1" damping="0.5" frictionloss="0.1" limited="true" range="-0.3 0.3" />
               <geom pos="0 0.05 0" type="box" size="0.045 0.06 0.045" material="mat3" class="visual" name="l_girdle_visual0" />
               <body name="l_shoulder_link" pos="0 0.1 0">
                 <inertial pos="0 0 0" mass="1" fullinertia="0.00144 0.00144 0.00144 0 0 0" />

@@ -182,25 +182,27 @@ FOREARM = 0.28     # elbow to wrist
 PALM = 0.12        # wrist to palm centre
 
 # (name, parent, child, type, xyz of the joint in the parent frame, axis, lower, upper, effort, velocity,
-#  damping, friction). Continuous joints ignore lower/upper.
+#  damping, friction). Continuous joints ignore lower/upper. The torso and shoulder-girdle ranges are
+#  narrow on purpose: with wider ones the torso carries both hands anywhere the Table I sine goes, and
+#  SPEC §1 wants the sine to leave the workspace (docs/robot.md, "Reach").
 BODY_JOINTS = [
     ("wheel_left", "base_link", "wheel_left_link", "continuous", (0, TRACK / 2, WHEEL_RADIUS), (0, 1, 0),
      0, 0, 30.0, 8.0, 0.05, 0.0),
     ("wheel_right", "base_link", "wheel_right_link", "continuous", (0, -TRACK / 2, WHEEL_RADIUS), (0, 1, 0),
      0, 0, 30.0, 8.0, 0.05, 0.0),
     ("torso_yaw", "base_link", "torso_lower", "revolute", (0, 0, 0.34), (0, 0, 1),
-     -1.2, 1.2, 150.0, 2.0, 1.0, 0.2),
+     -0.8, 0.8, 150.0, 2.0, 1.0, 0.2),
     ("torso_pitch", "torso_lower", "torso_pitch_link", "revolute", (0, 0, 0.36), (0, 1, 0),
-     -0.35, 0.8, 300.0, 1.5, 1.0, 0.2),
+     -0.15, 0.25, 300.0, 1.5, 1.0, 0.2),
     ("torso_roll", "torso_pitch_link", "chest", "revolute", (0, 0, 0), (1, 0, 0),
-     -0.35, 0.35, 300.0, 1.5, 1.0, 0.2),
+     -0.2, 0.2, 300.0, 1.5, 1.0, 0.2),
     ("head_tilt", "chest", "head", "revolute", (0, 0, 0.56), (0, 1, 0),
      -0.5, 1.0, 15.0, 3.0, 0.1, 0.02),
 ]
 
 # Right arm; the left one is its mirror image. Axis (0,-1,0): positive = forward / flexion.
 ARM_JOINTS = [
-    ("shoulder_yaw", "chest", "girdle", "revolute", (0, -0.10, 0.50), (0, 0, 1), -0.6, 0.6, 100.0, 2.0, 0.5, 0.1),
+    ("shoulder_yaw", "chest", "girdle", "revolute", (0, -0.10, 0.50), (0, 0, 1), -0.3, 0.3, 100.0, 2.0, 0.5, 0.1),
     ("shoulder_pitch", "girdle", "shoulder_link", "revolute", (0, -0.10, 0), (0, -1, 0), -1.0, 2.8, 100.0, 3.0, 0.5, 0.1),
     ("shoulder_roll", "shoulder_link", "shoulder_roll_link", "revolute", (0, 0, 0), (1, 0, 0), -1.8, 0.6, 80.0, 3.0, 0.5, 0.1),
     ("upper_arm_yaw", "shoulder_roll_link", "upper_arm", "revolute", (0, 0, -0.10), (0, 0, 1), -2.0, 2.0, 50.0, 3.0, 0.3, 0.05),
@@ -744,10 +746,38 @@ def geom_attrs(g, capsule):
     return attrs
 
 
+def doc_tables(urdf_path, home):
+    """Markdown tables of the joints and link masses, for docs/robot.md (--doc-tables)."""
+    _, links, joints = parse_urdf(urdf_path)
+    out = ["| joint | type | parent -> child | axis | lower | upper | effort | velocity | damping | friction | home |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for j in joints:
+        if j["type"] == "fixed":
+            continue
+        cont = j["type"] == "continuous"
+        unit = "m" if j["type"] == "prismatic" else "rad"
+        home_value = home.get(j["name"])
+        note = "mimic of %s" % j["mimic"][0] if j["mimic"] else (fmt(home_value) if home_value is not None else "")
+        out.append("| `%s` | %s | %s -> %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            j["name"], j["type"], j["parent"], j["child"], fmt_vec(j["axis"]),
+            "-" if cont else fmt(j["lower"]) + " " + unit, "-" if cont else fmt(j["upper"]) + " " + unit,
+            fmt(j["effort"]) + (" N" if unit == "m" else " N·m"), fmt(j["velocity"]) + " " + unit + "/s",
+            fmt(j["damping"]), fmt(j["friction"]), note))
+    out += ["", "| link | mass (kg) | COM in link frame (m) |", "|---|---|---|"]
+    total = 0.0
+    for name, link in links.items():
+        if link["inertial"]:
+            total += link["inertial"]["mass"]
+            out.append("| %s | %s | %s |" % (name, fmt(link["inertial"]["mass"]), fmt_vec(link["inertial"]["xyz"])))
+    out.append("| **total** | %s | |" % fmt(total))
+    return "\n".join(out)
+
+
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     here = os.path.dirname(os.path.abspath(__file__))
     parser.add_argument("--out", default=os.path.dirname(here), help="output folder (default: models/)")
+    parser.add_argument("--doc-tables", action="store_true", help="print the joint and mass tables of docs/robot.md")
     args = parser.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     links, joints = build_robot()
@@ -756,6 +786,8 @@ def main(argv):
     write_urdf(links, joints, urdf)
     write_home_yaml(home, os.path.join(args.out, "home_pose.yaml"))
     write_mjcf(urdf, home, os.path.join(args.out, "duet_scene.xml"))
+    if args.doc_tables:
+        print(doc_tables(urdf, home))
     return 0
 
 
