@@ -3,6 +3,7 @@
 #include "model_check.hpp"
 
 #include <mujoco/mujoco.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <chrono>
@@ -17,7 +18,6 @@
 #include "duet/robot_model.hpp"
 #include "duet/sim/mujoco_errors.hpp"
 #include "paths.hpp"
-#include "robot_setup.hpp"
 
 namespace duet::app {
 namespace {
@@ -34,6 +34,34 @@ constexpr double kUnlimitedSpeed = 2.0;    // [NUMERIC] rad/s for joints without
 
 using RowMajor3Xd = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>;
 using RowMajorXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// the QP's joints, [torso 3, right arm 8, left arm 8] (SPEC §2)
+const std::vector<std::string>& qp_joints() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v{"torso_yaw", "torso_pitch", "torso_roll"};
+    for (const char* side : {"r_", "l_"})
+      for (const char* j : {"shoulder_yaw", "shoulder_pitch", "shoulder_roll", "upper_arm_yaw", "elbow_pitch",
+                            "forearm_yaw", "wrist_pitch", "wrist_roll"})
+        v.push_back(std::string(side) + j);
+    return v;
+  }();
+  return names;
+}
+
+// models/home_pose.yaml: a map joint name -> value
+std::map<std::string, double> read_pose(const std::string& path) {
+  std::map<std::string, double> pose;
+  try {
+    const YAML::Node root = YAML::LoadFile(path);
+    if (!root.IsMap()) throw InputError(path, "", "expected a map of joint name -> value");
+    for (const auto& kv : root) pose[kv.first.as<std::string>()] = kv.second.as<double>();
+  } catch (const YAML::BadFile&) {
+    throw InputError(path, "", "cannot open the pose file");
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1), "", "bad pose file: " + e.msg);
+  }
+  return pose;
+}
 
 struct ModelDeleter {
   void operator()(mjModel* m) const { mj_deleteModel(m); }
@@ -62,7 +90,7 @@ Pair load_pair(const std::string& urdf_rel, const std::string& mjcf_rel, HeldVal
   Pair p;
   p.urdf = data_path(urdf_rel).string();
   p.mjcf = data_path(mjcf_rel).string();
-  const std::vector<std::string>& joints = qp_joint_names();
+  const std::vector<std::string>& joints = qp_joints();
   // core first, the QP joints only, to learn which MuJoCo bodies are the URDF's links
   const RobotModel probe = RobotModel::from_urdf(p.urdf, joints);
 
@@ -267,109 +295,158 @@ ModelCheckReport check_model_against_mujoco(const ModelCheckOptions& options) {
   return report;
 }
 
-RbdBenchResult bench_rbd(const std::string& urdf, const std::string& mjcf, const std::string& home_pose,
-                         int blocks, int block_size) {
-  if (blocks < 1 || block_size < 1) throw InputError("", "--blocks", "blocks and block size must be positive");
-  const std::map<std::string, double> home = read_home_pose(data_path(home_pose).string());
+// ---- timing ----
+
+struct RbdCalls::Impl {
+  Pair p;
+  RobotData data;
+  VectorXd q_a, q_b, v;
+  const VectorXd* q_now = nullptr;
+  Matrix6Xd J_r, J_l;
+  Vector6d sink = Vector6d::Zero();
+  RowMajor3Xd jacp_r, jacr_r, jacp_l, jacr_l;
+  RowMajorXd M_full;
+  VectorXd bias;
+  explicit Impl(Pair pair) : p(std::move(pair)), data(*p.core) {}
+};
+
+RbdCalls::RbdCalls(const std::string& urdf, const std::string& mjcf, const std::string& home_pose) {
+  const std::map<std::string, double> home = read_pose(data_path(home_pose).string());
   auto home_value = [&](const std::string& name, double lo, double hi) {
     const auto it = home.find(name);
     return it != home.end() ? it->second : std::clamp(0.0, lo, hi);
   };
-  Pair p = load_pair(urdf, mjcf, home_value);
-  const RobotModel& model = *p.core;
-  const mjModel* m = p.m.get();
-  mjData* d = p.d.get();
-  const int n = model.nv();
-
-  // the state: home pose, seeded velocities within ±q̇_max / 2
+  impl_ = std::make_unique<Impl>(load_pair(urdf, mjcf, home_value));
+  Impl& s = *impl_;
+  const RobotModel& model = *s.p.core;
+  const int n = model.nv(), nv_mj = s.p.m->nv;
+  // the state: home pose, seeded velocities within ±q̇_max / 2. Each call gets a new q (two states
+  // 1e-9 rad apart, alternately), as in a control cycle: core's position pass is then done once
+  // per call (in forward_kinematics) and reused by crba and nonlinear_effects at the same q.
   std::mt19937_64 rng(7);
-  VectorXd q(n), v(n);
+  s.q_a.resize(n);
+  s.v.resize(n);
   for (int i = 0; i < n; ++i) {
-    q[i] = home_value(model.joint_names()[i], model.q_low()[i], model.q_high()[i]);
+    s.q_a[i] = home_value(model.joint_names()[i], model.q_low()[i], model.q_high()[i]);
     const double vmax = std::isfinite(model.qd_max()[i]) ? model.qd_max()[i] : kUnlimitedSpeed;
-    v[i] = std::uniform_real_distribution<double>(-0.5 * vmax, 0.5 * vmax)(rng);
+    s.v[i] = std::uniform_real_distribution<double>(-0.5 * vmax, 0.5 * vmax)(rng);
   }
-  set_state(p, q, v);
+  s.q_b = s.q_a + VectorXd::Constant(n, 1e-9);
+  s.q_now = &s.q_a;
+  set_state(s.p, s.q_a, s.v);
+  s.J_r.setZero(6, n);
+  s.J_l.setZero(6, n);
+  for (RowMajor3Xd* J : {&s.jacp_r, &s.jacr_r, &s.jacp_l, &s.jacr_l}) J->setZero(3, nv_mj);
+  s.M_full.setZero(nv_mj, nv_mj);
+  s.bias.setZero(nv_mj);
+}
 
-  RobotData data(model);
-  Matrix6Xd J_r(6, n), J_l(6, n);
-  Vector6d sink_core = Vector6d::Zero();
-  RowMajor3Xd jacp_r(3, m->nv), jacr_r(3, m->nv), jacp_l(3, m->nv), jacr_l(3, m->nv);
-  RowMajorXd M_full(m->nv, m->nv);
-  VectorXd bias(m->nv);
+RbdCalls::~RbdCalls() = default;
 
+const VectorXd& RbdCalls::next_q() {
+  Impl& s = *impl_;
+  s.q_now = s.q_now == &s.q_a ? &s.q_b : &s.q_a;
+  return *s.q_now;
+}
+
+void RbdCalls::core() {
+  const VectorXd& q = next_q();
+  Impl& s = *impl_;
+  forward_kinematics(*s.p.core, s.data, q, s.v);
+  crba(*s.p.core, s.data, q);
+  nonlinear_effects(*s.p.core, s.data, q, s.v);
+  core_frames();
+}
+
+void RbdCalls::core_forward_kinematics() { forward_kinematics(*impl_->p.core, impl_->data, next_q(), impl_->v); }
+void RbdCalls::core_crba() { crba(*impl_->p.core, impl_->data, *impl_->q_now); }
+void RbdCalls::core_nonlinear_effects() {
+  nonlinear_effects(*impl_->p.core, impl_->data, *impl_->q_now, impl_->v);
+}
+
+void RbdCalls::core_frames() {
+  Impl& s = *impl_;
+  const RobotModel& model = *s.p.core;
+  for (int k = 0; k < 2; ++k) {
+    s.sink.head<3>() += frame_pose(model, s.data, s.p.frame[k]).translation();
+    frame_jacobian(model, s.data, s.p.frame[k], k == 0 ? s.J_r : s.J_l);
+    s.sink += frame_acceleration_bias(model, s.data, s.p.frame[k]);
+  }
+}
+
+void RbdCalls::mujoco() {
+  const VectorXd& q = next_q();
+  Impl& s = *impl_;
+  const mjModel* m = s.p.m.get();
+  mjData* d = s.p.d.get();
+  for (int i = 0; i < q.size(); ++i) d->qpos[s.p.qpos_adr[i]] = q[i];
+  mj_kinematics(m, d);
+  mj_comPos(m, d);
+  mj_crb(m, d);
+  mj_fullM(m, s.M_full.data(), d->qM);
+  mj_comVel(m, d);  // cvel and cdof_dot, which mj_rne reads
+  mj_rne(m, d, 0, s.bias.data());
+  mj_jacSite(m, d, s.jacp_r.data(), s.jacr_r.data(), s.p.site[0]);
+  mj_jacSite(m, d, s.jacp_l.data(), s.jacr_l.data(), s.p.site[1]);
+}
+
+bool RbdCalls::results_finite() const {
+  const Impl& s = *impl_;
+  return s.sink.allFinite() && s.J_r.allFinite() && s.J_l.allFinite() && s.data.M.allFinite() &&
+         s.data.h.allFinite() && s.bias.allFinite() && s.M_full.allFinite() && s.jacp_r.allFinite() &&
+         s.jacp_l.allFinite();
+}
+
+RbdBenchResult bench_rbd(const std::string& urdf, const std::string& mjcf, const std::string& home_pose,
+                         int blocks, int block_size) {
+  if (blocks < 1 || block_size < 1) throw InputError("", "--blocks", "blocks and block size must be positive");
+  RbdCalls calls(urdf, mjcf, home_pose);
   using Clock = std::chrono::steady_clock;
   auto micros = [](Clock::time_point a, Clock::time_point b) {
     return std::chrono::duration<double, std::micro>(b - a).count();
   };
-  auto core_call = [&] {
-    forward_kinematics(model, data, q, v);
-    crba(model, data, q);
-    nonlinear_effects(model, data, q, v);
-    sink_core.head<3>() += frame_pose(model, data, p.frame[0]).translation();
-    frame_jacobian(model, data, p.frame[0], J_r);
-    sink_core += frame_acceleration_bias(model, data, p.frame[0]);
-    sink_core.head<3>() += frame_pose(model, data, p.frame[1]).translation();
-    frame_jacobian(model, data, p.frame[1], J_l);
-    sink_core += frame_acceleration_bias(model, data, p.frame[1]);
-  };
-  auto mujoco_call = [&] {
-    mj_kinematics(m, d);
-    mj_comPos(m, d);
-    mj_crb(m, d);
-    mj_fullM(m, M_full.data(), d->qM);
-    mj_comVel(m, d);
-    mj_rne(m, d, 0, bias.data());
-    mj_jacSite(m, d, jacp_r.data(), jacr_r.data(), p.site[0]);
-    mj_jacSite(m, d, jacp_l.data(), jacr_l.data(), p.site[1]);
-  };
-
   // warm up, then alternate blocks so that machine noise reaches both
   for (int i = 0; i < 200; ++i) {
-    core_call();
-    mujoco_call();
+    calls.core();
+    calls.mujoco();
   }
+  const std::size_t total = static_cast<std::size_t>(blocks) * block_size;
   std::vector<double> t_core, t_mujoco;
-  t_core.reserve(static_cast<std::size_t>(blocks) * block_size);
-  t_mujoco.reserve(static_cast<std::size_t>(blocks) * block_size);
+  t_core.reserve(total);
+  t_mujoco.reserve(total);
   for (int b = 0; b < blocks; ++b) {
     for (int i = 0; i < block_size; ++i) {
       const auto t0 = Clock::now();
-      core_call();
+      calls.core();
       t_core.push_back(micros(t0, Clock::now()));
     }
     for (int i = 0; i < block_size; ++i) {
       const auto t0 = Clock::now();
-      mujoco_call();
+      calls.mujoco();
       t_mujoco.push_back(micros(t0, Clock::now()));
     }
   }
   // core's parts
   std::vector<double> t_fk, t_crba, t_nle, t_frames;
-  for (int i = 0; i < blocks * block_size / 4 + 1; ++i) {
-    auto t0 = Clock::now();
-    forward_kinematics(model, data, q, v);
-    auto t1 = Clock::now();
-    crba(model, data, q);
-    auto t2 = Clock::now();
-    nonlinear_effects(model, data, q, v);
-    auto t3 = Clock::now();
-    for (int k = 0; k < 2; ++k) {
-      sink_core.head<3>() += frame_pose(model, data, p.frame[k]).translation();
-      frame_jacobian(model, data, p.frame[k], k == 0 ? J_r : J_l);
-      sink_core += frame_acceleration_bias(model, data, p.frame[k]);
-    }
-    auto t4 = Clock::now();
+  for (std::size_t i = 0; i < total / 4 + 1; ++i) {
+    const auto t0 = Clock::now();
+    calls.core_forward_kinematics();
+    const auto t1 = Clock::now();
+    calls.core_crba();
+    const auto t2 = Clock::now();
+    calls.core_nonlinear_effects();
+    const auto t3 = Clock::now();
+    calls.core_frames();
+    const auto t4 = Clock::now();
     t_fk.push_back(micros(t0, t1));
     t_crba.push_back(micros(t1, t2));
     t_nle.push_back(micros(t2, t3));
     t_frames.push_back(micros(t3, t4));
   }
-  if (!sink_core.allFinite() || !std::isfinite(bias.sum() + J_r.sum() + J_l.sum() + jacp_r.sum() + jacp_l.sum()))
-    throw RuntimeFailure("bench rbd: non-finite results");
+  if (!calls.results_finite()) throw RuntimeFailure("bench rbd: non-finite results");
 
   RbdBenchResult r;
-  r.calls = blocks * block_size;
+  r.calls = static_cast<int>(total);
   r.core_median_us = percentile(t_core, 0.5);
   r.core_p99_us = percentile(t_core, 0.99);
   r.mujoco_median_us = percentile(t_mujoco, 0.5);

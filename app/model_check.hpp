@@ -4,8 +4,11 @@
 // same hand poses, Jacobians, J̇q̇, M and h for the QP's joints. Used by `duet model check` and by
 // the CTest cross-check in tests/rbd. `duet bench rbd` times the two on the same state.
 
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "duet/types.hpp"
 
 namespace duet::app {
 
@@ -52,6 +55,28 @@ struct RbdBenchResult {
   // core's parts, medians of a separate pass
   double fk_median_us = 0, crba_median_us = 0, nle_median_us = 0, frames_median_us = 0;
 };
+// The timed calls, on both models of the robot at the home pose (for bench_rbd and the Google
+// Benchmark in tests/bench). Each core() / mujoco() / core_forward_kinematics() moves to a new q.
+class RbdCalls {
+ public:
+  RbdCalls(const std::string& urdf, const std::string& mjcf, const std::string& home_pose);
+  ~RbdCalls();
+  RbdCalls(const RbdCalls&) = delete;
+  RbdCalls& operator=(const RbdCalls&) = delete;
+  void core();    // forward_kinematics, crba, nonlinear_effects, core_frames()
+  void mujoco();  // mj_kinematics, mj_comPos, mj_crb, mj_fullM, mj_comVel, mj_rne, mj_jacSite ×2
+  void core_forward_kinematics();
+  void core_crba();               // at the q of the last core_forward_kinematics()
+  void core_nonlinear_effects();  // likewise
+  void core_frames();  // both hands: frame_pose, frame_jacobian, frame_acceleration_bias
+  bool results_finite() const;
+
+ private:
+  const VectorXd& next_q();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 RbdBenchResult bench_rbd(const std::string& urdf, const std::string& mjcf, const std::string& home_pose,
                          int blocks, int block_size);
 

@@ -133,7 +133,7 @@ RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector
   for (const auto& [name, value] : held) {
     const urdf::JointConstSharedPtr joint = urdf->getJoint(name);
     if (!joint) throw InputError(urdf_path, name, "no joint of this name in the URDF (held joint)");
-    if (active_index.count(name)) throw InputError(urdf_path, name, "joint is both active and held");
+    if (active_index.count(name)) continue;  // a whole-robot pose may name the active joints too
     if (!is_movable(joint->type))
       throw InputError(urdf_path, name, std::string("only 1-DoF joints can be held, this one is ") + type_name(joint->type));
     if (!std::isfinite(value)) throw InputError(urdf_path, name, "held value is not finite");

@@ -28,7 +28,8 @@ namespace duet {
 class RobotModel {
  public:
   // Reads `urdf_path`. `active_joints` become the degrees of freedom, in that order. Joints not
-  // listed are held at `held` (by name; 0 when not given). Throws InputError naming the file and the
+  // listed are held at `held` (by name; 0 when not given; entries of active joints are ignored, so
+  // a whole-robot pose can be passed). Throws InputError naming the file and the
   // element for a missing file, malformed URDF, unknown joint or an active joint that is fixed.
   static RobotModel from_urdf(const std::string& urdf_path, const std::vector<std::string>& active_joints,
                               const std::map<std::string, double>& held = {});
