@@ -1,5 +1,7 @@
 #include "scenario.hpp"
 
+#include "paths.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -220,6 +222,9 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     s.mjcf = r.string(m, "model", "mjcf", s.mjcf);
     s.urdf = r.string(m, "model", "urdf", s.urdf);
     s.home = r.string(m, "model", "home", s.home);
+    for (const char* key : {"mjcf", "urdf", "home"})
+      if (m[key] && !std::filesystem::exists(data_path(r.string(m, "model", key, ""))))
+        r.fail(m[key], std::string("model.") + key, "no such file: " + r.string(m, "model", key, ""));
   }
   if (const YAML::Node c = root["control"]) {
     r.check_map(c, "control", {"dt", "substeps"});

@@ -28,7 +28,7 @@ ik:
     smoothing: 1.0e-4                # W2 (30)
     posture: 1.0e-4                  # null-space posture (duet's addition)
 stabilizer:
-  omega: 30                        # rad/s: Kp = ω², Kd = 2ω
+  omega: 100                       # rad/s: Kp = ω², Kd = 2ω (ω·dt = 0.1)
 trajectory:                        # Table I
   type: sine
   center: home
