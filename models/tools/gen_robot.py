@@ -361,15 +361,15 @@ def build_robot():
     return links, joints
 
 
-# Home pose (SPEC §1): hands in front of the chest at 1.05 m, 0.48 m ahead of the base origin, palms
+# Home pose (SPEC §1): hands in front of the chest at 1.05 m, 0.53 m ahead of the base origin, palms
 # facing each other 0.30 m apart (r_ee at y = -0.15, l_ee at y = +0.15), fingers forward, elbows bent.
 # Found by a damped least-squares fit on MuJoCo's kinematics of this model (regularised towards
 # shoulder_pitch 0.6, elbow_pitch 1.4), rounded; docs/robot.md lists the resulting hand poses.
 HOME_ARM = {
-    "r": {"shoulder_yaw": -0.067, "shoulder_pitch": 0.400, "shoulder_roll": 0.099, "upper_arm_yaw": 0.111,
-          "elbow_pitch": 1.619, "forearm_yaw": 0.053, "wrist_pitch": -0.455, "wrist_roll": -0.050},
-    "l": {"shoulder_yaw": -0.077, "shoulder_pitch": 0.282, "shoulder_roll": 0.122, "upper_arm_yaw": 0.165,
-          "elbow_pitch": 1.771, "forearm_yaw": 0.079, "wrist_pitch": -0.497, "wrist_roll": -0.079},
+    "r": {"shoulder_yaw": -0.014, "shoulder_pitch": 0.538, "shoulder_roll": 0.076, "upper_arm_yaw": 0.053,
+          "elbow_pitch": 1.417, "forearm_yaw": 0.041, "wrist_pitch": -0.386, "wrist_roll": -0.055},
+    "l": {"shoulder_yaw": -0.040, "shoulder_pitch": 0.424, "shoulder_roll": 0.117, "upper_arm_yaw": 0.108,
+          "elbow_pitch": 1.580, "forearm_yaw": 0.068, "wrist_pitch": -0.441, "wrist_roll": -0.077},
 }
 HOME_OTHER = {"wheel_left": 0.0, "wheel_right": 0.0, "torso_yaw": 0.0, "torso_pitch": 0.0, "torso_roll": 0.0,
               "head_tilt": 0.6,

@@ -340,8 +340,8 @@ TEST(HomePose, TableISineLeavesTheReachAheadButNotSideways) {
   const double reach = 0.30 + 0.28 + 0.12 + 0.02;  // link lengths + palm surface offset, generous
   const Vector3d p_home = plant.hand_pose_world(Hand::right).translation();
   EXPECT_GT((p_home + Vector3d(0.35, 0, 0) - p_shoulder).norm(), reach);
-  EXPECT_LT((p_home + Vector3d(0, -0.35, 0) - p_shoulder).norm(), reach - 0.1);
-  EXPECT_LT((p_home + Vector3d(0, 0, 0.35) - p_shoulder).norm(), reach - 0.1);
+  EXPECT_LT((p_home + Vector3d(0, -0.35, 0) - p_shoulder).norm(), reach - 0.05);
+  EXPECT_LT((p_home + Vector3d(0, 0, 0.35) - p_shoulder).norm(), reach - 0.05);
 }
 
 }  // namespace
