@@ -30,5 +30,6 @@ void add_qp_commands(Commands& c);     // duet qp solve; duet bench qp
 void add_model_commands(Commands& c);  // duet model check; duet bench rbd
 void add_run_commands(Commands& c);    // duet run; duet validate
 void add_render_commands(Commands& c);  // duet bench render
+void add_cycle_commands(Commands& c);   // duet bench cycle
 
 }  // namespace duet::app

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   // add_qp_commands(commands);  (enabled by the QP work)
   add_model_commands(commands);
   add_render_commands(commands);
+  add_cycle_commands(commands);
 
   try {
     root.parse(argc, argv);

@@ -1,0 +1,60 @@
+// One full control cycle (IK step + stabilizer) of the 19-DoF QP in `constrained` mode on the recorded
+// Table I trajectory (duet/ik/cycle_workload.hpp), next to its reference in the same binary: the model
+// update alone (FK + 2 Jacobians + crba + nle). `duet bench cycle` prints median and p99.
+
+#include <benchmark/benchmark.h>
+
+#include "duet/ik/cycle_workload.hpp"
+#include "paths.hpp"
+#include "robot_setup.hpp"
+
+namespace {
+
+using namespace duet;
+
+const RobotModel& bench_model(VectorXd& q_home) {
+  static const auto home = app::read_home_pose(app::data_path("models/home_pose.yaml").string());
+  static const RobotModel model = [] {
+    std::map<std::string, double> held = home;
+    for (const auto& name : app::qp_joint_names()) held.erase(name);
+    return RobotModel::from_urdf(app::data_path("models/duet.urdf").string(), app::qp_joint_names(), held);
+  }();
+  q_home.resize(model.nv());
+  for (int i = 0; i < model.nv(); ++i) q_home[i] = home.at(app::qp_joint_names()[static_cast<size_t>(i)]);
+  return model;
+}
+
+void BM_CycleConstrained(benchmark::State& state) {
+  VectorXd q_home;
+  const RobotModel& model = bench_model(q_home);
+  ik::CycleWorkload work(model, q_home, ik::IKSettings{});
+  int k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(work.cycle(k).iterations);
+    if (++k == work.size()) {
+      k = 0;
+      work.restart();
+    }
+  }
+}
+BENCHMARK(BM_CycleConstrained)->MinTime(0.5);
+
+void BM_CycleReferenceModelUpdate(benchmark::State& state) {
+  VectorXd q_home;
+  const RobotModel& model = bench_model(q_home);
+  RobotData data(model);
+  Matrix6Xd J(6, model.nv());
+  const VectorXd qd = VectorXd::Constant(model.nv(), 0.3);
+  const int fA = model.frame_id("r_ee"), fB = model.frame_id("l_ee");
+  for (auto _ : state) {
+    forward_kinematics(model, data, q_home, qd);
+    frame_jacobian(model, data, fA, J);
+    frame_jacobian(model, data, fB, J);
+    crba(model, data, q_home);
+    nonlinear_effects(model, data, q_home, qd);
+    benchmark::DoNotOptimize(data.h.data());
+  }
+}
+BENCHMARK(BM_CycleReferenceModelUpdate)->MinTime(0.5);
+
+}  // namespace
