@@ -23,7 +23,7 @@
     <inertial>
       <origin xyz="0 0 0.205" rpy="0 0 0" />
       <mass value="56" />
-      <inertia ixx="1.07707" ixy="0" ixz="0" iyy="1.48207" iyz="0" izz="1.875" />
+      <inertia ixx="1.077066667" ixy="0" ixz="0" iyy="1.482066667" iyz="0" izz="1.875" />
     </inertial>
     <visual>
       <origin xyz="0 0 0.2" rpy="0 0 0" />
@@ -76,17 +76,17 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0" />
       <mass value="2" />
-      <inertia ixx="0.00541667" ixy="0" ixz="0" iyy="0.01" iyz="-2.80648e-19" izz="0.00541667" />
+      <inertia ixx="0.005416666667" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.005416666667" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0" rpy="1.5708 0 0" />
+      <origin xyz="0 0 0" rpy="1.570796327 0 0" />
       <geometry>
         <cylinder radius="0.1" length="0.05" />
       </geometry>
       <material name="mat2" />
     </visual>
     <collision>
-      <origin xyz="0 0 0" rpy="1.5708 0 0" />
+      <origin xyz="0 0 0" rpy="1.570796327 0 0" />
       <geometry>
         <cylinder radius="0.1" length="0.05" />
       </geometry>
@@ -96,17 +96,17 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0" />
       <mass value="2" />
-      <inertia ixx="0.00541667" ixy="0" ixz="0" iyy="0.01" iyz="-2.80648e-19" izz="0.00541667" />
+      <inertia ixx="0.005416666667" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.005416666667" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0" rpy="1.5708 0 0" />
+      <origin xyz="0 0 0" rpy="1.570796327 0 0" />
       <geometry>
         <cylinder radius="0.1" length="0.05" />
       </geometry>
       <material name="mat2" />
     </visual>
     <collision>
-      <origin xyz="0 0 0" rpy="1.5708 0 0" />
+      <origin xyz="0 0 0" rpy="1.570796327 0 0" />
       <geometry>
         <cylinder radius="0.1" length="0.05" />
       </geometry>
@@ -136,17 +136,17 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0" />
       <mass value="1.5" />
-      <inertia ixx="0.0050375" ixy="0" ixz="0" iyy="0.003675" iyz="8.34291e-20" izz="0.0050375" />
+      <inertia ixx="0.0050375" ixy="0" ixz="0" iyy="0.003675" iyz="0" izz="0.0050375" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0" rpy="1.5708 0 0" />
+      <origin xyz="0 0 0" rpy="1.570796327 0 0" />
       <geometry>
         <cylinder radius="0.07" length="0.16" />
       </geometry>
       <material name="mat0" />
     </visual>
     <collision>
-      <origin xyz="0 0 0" rpy="1.5708 0 0" />
+      <origin xyz="0 0 0" rpy="1.570796327 0 0" />
       <geometry>
         <cylinder radius="0.07" length="0.16" />
       </geometry>
@@ -154,9 +154,9 @@
   </link>
   <link name="chest">
     <inertial>
-      <origin xyz="0 0 0.288621" rpy="0 0 0" />
+      <origin xyz="0 0 0.2886206897" rpy="0 0 0" />
       <mass value="14.5" />
-      <inertia ixx="0.391209" ixy="0" ixz="0" iyy="0.323542" iyz="0" izz="0.202373" />
+      <inertia ixx="0.3912088721" ixy="0" ixz="0" iyy="0.3235422055" iyz="0" izz="0.2023729167" />
     </inertial>
     <visual>
       <origin xyz="0 0 0.28" rpy="0 0 0" />
@@ -187,9 +187,9 @@
   </link>
   <link name="head">
     <inertial>
-      <origin xyz="0.0236957 0 0.110435" rpy="0 0 0" />
+      <origin xyz="0.02369565217 0 0.1104347826" rpy="0 0 0" />
       <mass value="2.3" />
-      <inertia ixx="0.0135371" ixy="0" ixz="-8.13043e-05" iyy="0.0119832" iyz="0" izz="0.0135394" />
+      <inertia ixx="0.01353706522" ixy="0" ixz="-8.130434783e-05" iyy="0.01198315217" iyz="0" izz="0.01353942029" />
     </inertial>
     <visual>
       <origin xyz="0.02 0 0.11" rpy="0 0 0" />
@@ -257,7 +257,7 @@
     <inertial>
       <origin xyz="0 0 -0.05" rpy="0 0 0" />
       <mass value="1.3" />
-      <inertia ixx="0.00189583" ixy="0" ixz="0" iyy="0.00189583" iyz="0" izz="0.001625" />
+      <inertia ixx="0.001895833333" ixy="0" ixz="0" iyy="0.001895833333" iyz="0" izz="0.001625" />
     </inertial>
     <visual>
       <origin xyz="0 0 -0.05" rpy="0 0 0" />
@@ -275,9 +275,9 @@
   </link>
   <link name="r_upper_arm">
     <inertial>
-      <origin xyz="0 0 -0.113043" rpy="0 0 0" />
+      <origin xyz="0 0 -0.1130434783" rpy="0 0 0" />
       <mass value="2.3" />
-      <inertia ixx="0.0105879" ixy="0" ixz="0" iyy="0.0105879" iyz="0" izz="0.002325" />
+      <inertia ixx="0.01058786232" ixy="0" ixz="0" iyy="0.01058786232" iyz="0" izz="0.002325" />
     </inertial>
     <visual>
       <origin xyz="0 0 -0.1" rpy="0 0 0" />
@@ -310,7 +310,7 @@
     <inertial>
       <origin xyz="0 0 -0.05" rpy="0 0 0" />
       <mass value="1" />
-      <inertia ixx="0.00123333" ixy="0" ixz="0" iyy="0.00123333" iyz="0" izz="0.0008" />
+      <inertia ixx="0.001233333333" ixy="0" ixz="0" iyy="0.001233333333" iyz="0" izz="0.0008" />
     </inertial>
     <visual>
       <origin xyz="0 0 -0.05" rpy="0 0 0" />
@@ -330,7 +330,7 @@
     <inertial>
       <origin xyz="0 0 -0.09" rpy="0 0 0" />
       <mass value="1.1" />
-      <inertia ixx="0.00330687" ixy="0" ixz="0" iyy="0.00330687" iyz="0" izz="0.00067375" />
+      <inertia ixx="0.003306875" ixy="0" ixz="0" iyy="0.003306875" iyz="0" izz="0.00067375" />
     </inertial>
     <visual>
       <origin xyz="0 0 -0.09" rpy="0 0 0" />
@@ -368,9 +368,9 @@
   </link>
   <link name="r_hand">
     <inertial>
-      <origin xyz="0 0 -0.0881818" rpy="0 0 0" />
+      <origin xyz="0 0 -0.08818181818" rpy="0 0 0" />
       <mass value="0.55" />
-      <inertia ixx="0.00114027" ixy="0" ixz="0" iyy="0.0013511" iyz="0" izz="0.000338333" />
+      <inertia ixx="0.001140265152" ixy="0" ixz="0" iyy="0.001351098485" iyz="0" izz="0.0003383333333" />
     </inertial>
     <visual>
       <origin xyz="0 0 -0.03" rpy="0 0 0" />
@@ -417,7 +417,7 @@
     <inertial>
       <origin xyz="0 0 -0.0175" rpy="0 0 0" />
       <mass value="0.018" />
-      <inertia ixx="2.13275e-06" ixy="0" ixz="0" iyy="2.13275e-06" iyz="0" izz="5.9049e-07" />
+      <inertia ixx="2.132745e-06" ixy="0" ixz="0" iyy="2.132745e-06" iyz="0" izz="5.9049e-07" />
     </inertial>
     <visual>
       <origin xyz="0 0 -0.0175" rpy="0 0 0" />
@@ -457,7 +457,7 @@
     <inertial>
       <origin xyz="0 0 -0.019" rpy="0 0 0" />
       <mass value="0.018" />
-      <inertia ixx="2.46124e-06" ixy="0" ixz="0" iyy="2.46124e-06" iyz="0" izz="5.9049e-07" />
+      <inertia ixx="2.461245e-06" ixy="0" ixz="0" iyy="2.461245e-06" iyz="0" izz="5.9049e-07" />
     </inertial>
     <visual>
       <origin xyz="0 0 -0.019" rpy="0 0 0" />
@@ -497,7 +497,7 @@
     <inertial>
       <origin xyz="0 0 -0.0175" rpy="0 0 0" />
       <mass value="0.018" />
-      <inertia ixx="2.13275e-06" ixy="0" ixz="0" iyy="2.13275e-06" iyz="0" izz="5.9049e-07" />
+      <inertia ixx="2.132745e-06" ixy="0" ixz="0" iyy="2.132745e-06" iyz="0" izz="5.9049e-07" />
     </inertial>
     <visual>
       <origin xyz="0 0 -0.0175" rpy="0 0 0" />
@@ -537,7 +537,7 @@
     <inertial>
       <origin xyz="0 0 -0.015" rpy="0 0 0" />
       <mass value="0.018" />
-      <inertia ixx="1.64524e-06" ixy="0" ixz="0" iyy="1.64524e-06" iyz="0" izz="5.9049e-07" />
+      <inertia ixx="1.645245e-06" ixy="0" ixz="0" iyy="1.645245e-06" iyz="0" izz="5.9049e-07" />
     </inertial>
     <visual>
       <origin xyz="0 0 -0.015" rpy="0 0 0" />
@@ -577,17 +577,17 @@
     <inertial>
       <origin xyz="0.02 0 0" rpy="0 0 0" />
       <mass value="0.035" />
-      <inertia ixx="1.75e-06" ixy="0" ixz="-2.32173e-22" iyy="5.54167e-06" iyz="0" izz="5.54167e-06" />
+      <inertia ixx="1.75e-06" ixy="0" ixz="0" iyy="5.541666667e-06" iyz="0" izz="5.541666667e-06" />
     </inertial>
     <visual>
-      <origin xyz="0.02 0 0" rpy="0 1.5708 0" />
+      <origin xyz="0.02 0 0" rpy="0 1.570796327 0" />
       <geometry>
         <cylinder radius="0.01" length="0.04" />
       </geometry>
       <material name="mat5" />
     </visual>
     <collision>
-      <origin xyz="0.02 0 0" rpy="0 1.5708 0" />
+      <origin xyz="0.02 0 0" rpy="0 1.570796327 0" />
       <geometry>
         <cylinder radius="0.01" length="0.04" />
       </geometry>
@@ -597,17 +597,17 @@
     <inertial>
       <origin xyz="0.015 0 0" rpy="0 0 0" />
       <mass value="0.02" />
-      <inertia ixx="8.1e-07" ixy="0" ixz="-6.70494e-23" iyy="1.905e-06" iyz="0" izz="1.905e-06" />
+      <inertia ixx="8.1e-07" ixy="0" ixz="0" iyy="1.905e-06" iyz="0" izz="1.905e-06" />
     </inertial>
     <visual>
-      <origin xyz="0.015 0 0" rpy="0 1.5708 0" />
+      <origin xyz="0.015 0 0" rpy="0 1.570796327 0" />
       <geometry>
         <cylinder radius="0.009" length="0.03" />
       </geometry>
       <material name="mat5" />
     </visual>
     <collision>
-      <origin xyz="0.015 0 0" rpy="0 1.5708 0" />
+      <origin xyz="0.015 0 0" rpy="0 1.570796327 0" />
       <geometry>
         <cylinder radius="0.009" length="0.03" />
       </geometry>
@@ -658,7 +658,7 @@
     <inertial>
       <origin xyz="0 0 -0.05" rpy="0 0 0" />
       <mass value="1.3" />
-      <inertia ixx="0.00189583" ixy="0" ixz="0" iyy="0.00189583" iyz="0" izz="0.001625" />
+      <inertia ixx="0.001895833333" ixy="0" ixz="0" iyy="0.001895833333" iyz="0" izz="0.001625" />
     </inertial>
     <visual>
       <origin xyz="0 0 -0.05" rpy="0 0 0" />
@@ -676,9 +676,9 @@
   </link>
   <link name="l_upper_arm">
     <inertial>
-      <origin xyz="0 0 -0.113043" rpy="0 0 0" />
+      <origin xyz="0 0 -0.1130434783" rpy="0 0 0" />
       <mass value="2.3" />
-      <inertia ixx="0.0105879" ixy="0" ixz="0" iyy="0.0105879" iyz="0" izz="0.002325" />
+      <inertia ixx="0.01058786232" ixy="0" ixz="0" iyy="0.01058786232" iyz="0" izz="0.002325" />
     </inertial>
     <visual>
       <origin xyz="0 0 -0.1" rpy="0 0 0" />
@@ -711,7 +711,7 @@
     <inertial>
       <origin xyz="0 0 -0.05" rpy="0 0 0" />
       <mass value="1" />
-      <inertia ixx="0.00123333" ixy="0" ixz="0" iyy="0.00123333" iyz="0" izz="0.0008" />
+      <inertia ixx="0.001233333333" ixy="0" ixz="0" iyy="0.001233333333" iyz="0" izz="0.0008" />
     </inertial>
     <visual>
       <origin xyz="0 0 -0.05" rpy="0 0 0" />
@@ -731,7 +731,7 @@
     <inertial>
       <origin xyz="0 0 -0.09" rpy="0 0 0" />
       <mass value="1.1" />
-      <inertia ixx="0.00330687" ixy="0" ixz="0" iyy="0.00330687" iyz="0" izz="0.00067375" />
+      <inertia ixx="0.003306875" ixy="0" ixz="0" iyy="0.003306875" iyz="0" izz="0.00067375" />
     </inertial>
     <visual>
       <origin xyz="0 0 -0.09" rpy="0 0 0" />
@@ -771,7 +771,7 @@
     <inertial>
       <origin xyz="0 0 -0.07875" rpy="0 0 0" />
       <mass value="0.6" />
-      <inertia ixx="0.000771563" ixy="0" ixz="0" iyy="0.00115125" iyz="0" izz="0.000514688" />
+      <inertia ixx="0.0007715625" ixy="0" ixz="0" iyy="0.00115125" iyz="0" izz="0.0005146875" />
     </inertial>
     <visual>
       <origin xyz="0 0 -0.03" rpy="0 0 0" />
@@ -798,7 +798,7 @@
     <inertial>
       <origin xyz="0.012 0 -0.03" rpy="0 0 0" />
       <mass value="0.05" />
-      <inertia ixx="2.01042e-05" ixy="0" ixz="0" iyy="1.56e-05" iyz="0" izz="5.70417e-06" />
+      <inertia ixx="2.010416667e-05" ixy="0" ixz="0" iyy="1.56e-05" iyz="0" izz="5.704166667e-06" />
     </inertial>
     <visual>
       <origin xyz="0.012 0 -0.03" rpy="0 0 0" />
@@ -818,7 +818,7 @@
     <inertial>
       <origin xyz="-0.012 0 -0.03" rpy="0 0 0" />
       <mass value="0.05" />
-      <inertia ixx="2.01042e-05" ixy="0" ixz="0" iyy="1.56e-05" iyz="0" izz="5.70417e-06" />
+      <inertia ixx="2.010416667e-05" ixy="0" ixz="0" iyy="1.56e-05" iyz="0" izz="5.704166667e-06" />
     </inertial>
     <visual>
       <origin xyz="-0.012 0 -0.03" rpy="0 0 0" />
@@ -1043,7 +1043,7 @@
   <joint name="r_ee_joint" type="fixed">
     <parent link="r_hand" />
     <child link="r_ee" />
-    <origin xyz="0 0.015 -0.12" rpy="0 1.5708 1.5708" />
+    <origin xyz="0 0.015 -0.12" rpy="0 1.570796327 1.570796327" />
   </joint>
   <joint name="l_shoulder_yaw" type="revolute">
     <parent link="chest" />
@@ -1129,6 +1129,6 @@
   <joint name="l_ee_joint" type="fixed">
     <parent link="l_hand" />
     <child link="l_ee" />
-    <origin xyz="0 0 -0.16" rpy="0 1.5708 -1.5708" />
+    <origin xyz="0 0 -0.16" rpy="0 1.570796327 -1.570796327" />
   </joint>
 </robot>

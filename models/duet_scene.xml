@@ -53,7 +53,7 @@
     <camera name="side" pos="0.45 -2.9 0.95" xyaxes="1 0 0 0 0.12 1" fovy="45" />
     <body name="base_link">
       <freejoint name="base" />
-      <inertial pos="0 0 0.205" mass="56" fullinertia="1.07707 1.48207 1.875 0 0 0" />
+      <inertial pos="0 0 0.205" mass="56" fullinertia="1.077066667 1.482066667 1.875 0 0 0" />
       <geom pos="0 0 0.2" type="box" size="0.25 0.2 0.13" material="mat0" class="visual" name="base_link_visual0" />
       <geom pos="0 0 0.34" type="box" size="0.15 0.15 0.01" material="mat1" class="visual" name="base_link_visual1" />
       <geom pos="0.22 0 0.04" type="sphere" size="0.04" material="mat1" class="visual" name="base_link_visual2" />
@@ -61,32 +61,32 @@
       <geom pos="0.22 0 0.04" type="sphere" size="0.04" class="caster" name="base_link_collision1" />
       <geom pos="-0.22 0 0.04" type="sphere" size="0.04" class="caster" name="base_link_collision2" />
       <body name="wheel_left_link" pos="0 0.25 0.1">
-        <inertial pos="0 0 0" mass="2" fullinertia="0.00541667 0.01 0.00541667 0 0 -2.80648e-19" />
+        <inertial pos="0 0 0" mass="2" fullinertia="0.005416666667 0.01 0.005416666667 0 0 0" />
         <joint name="wheel_left" type="hinge" axis="0 1 0" damping="0.05" limited="false" />
-        <geom pos="0 0 0" quat="0.707105 0.707108 0 0" type="cylinder" size="0.1 0.025" material="mat2" class="visual" name="wheel_left_link_visual0" />
-        <geom pos="0 0 0" quat="0.707105 0.707108 0 0" type="cylinder" size="0.1 0.025" class="wheel" name="wheel_left_link_collision0" />
+        <geom pos="0 0 0" quat="0.7071067811 0.7071067813 0 0" type="cylinder" size="0.1 0.025" material="mat2" class="visual" name="wheel_left_link_visual0" />
+        <geom pos="0 0 0" quat="0.7071067811 0.7071067813 0 0" type="cylinder" size="0.1 0.025" class="wheel" name="wheel_left_link_collision0" />
       </body>
       <body name="wheel_right_link" pos="0 -0.25 0.1">
-        <inertial pos="0 0 0" mass="2" fullinertia="0.00541667 0.01 0.00541667 0 0 -2.80648e-19" />
+        <inertial pos="0 0 0" mass="2" fullinertia="0.005416666667 0.01 0.005416666667 0 0 0" />
         <joint name="wheel_right" type="hinge" axis="0 1 0" damping="0.05" limited="false" />
-        <geom pos="0 0 0" quat="0.707105 0.707108 0 0" type="cylinder" size="0.1 0.025" material="mat2" class="visual" name="wheel_right_link_visual0" />
-        <geom pos="0 0 0" quat="0.707105 0.707108 0 0" type="cylinder" size="0.1 0.025" class="wheel" name="wheel_right_link_collision0" />
+        <geom pos="0 0 0" quat="0.7071067811 0.7071067813 0 0" type="cylinder" size="0.1 0.025" material="mat2" class="visual" name="wheel_right_link_visual0" />
+        <geom pos="0 0 0" quat="0.7071067811 0.7071067813 0 0" type="cylinder" size="0.1 0.025" class="wheel" name="wheel_right_link_collision0" />
       </body>
       <body name="torso_lower" pos="0 0 0.34">
         <inertial pos="0 0 0.18" mass="6" fullinertia="0.07215 0.07215 0.0147 0 0 0" />
         <joint name="torso_yaw" type="hinge" axis="0 0 1" damping="1" frictionloss="0.2" limited="true" range="-0.8 0.8" />
         <geom pos="0 0 0.18" type="cylinder" size="0.07 0.18" material="mat1" class="visual" name="torso_lower_visual0" />
         <body name="torso_pitch_link" pos="0 0 0.36">
-          <inertial pos="0 0 0" mass="1.5" fullinertia="0.0050375 0.003675 0.0050375 0 0 8.34291e-20" />
+          <inertial pos="0 0 0" mass="1.5" fullinertia="0.0050375 0.003675 0.0050375 0 0 0" />
           <joint name="torso_pitch" type="hinge" axis="0 1 0" damping="1" frictionloss="0.2" limited="true" range="-0.15 0.25" />
-          <geom pos="0 0 0" quat="0.707105 0.707108 0 0" type="cylinder" size="0.07 0.08" material="mat0" class="visual" name="torso_pitch_link_visual0" />
+          <geom pos="0 0 0" quat="0.7071067811 0.7071067813 0 0" type="cylinder" size="0.07 0.08" material="mat0" class="visual" name="torso_pitch_link_visual0" />
           <body name="chest" pos="0 0 0">
-            <inertial pos="0 0 0.288621" mass="14.5" fullinertia="0.391209 0.323542 0.202373 0 0 0" />
+            <inertial pos="0 0 0.2886206897" mass="14.5" fullinertia="0.3912088721 0.3235422055 0.2023729167 0 0 0" />
             <joint name="torso_roll" type="hinge" axis="1 0 0" damping="1" frictionloss="0.2" limited="true" range="-0.2 0.2" />
             <geom pos="0 0 0.28" type="box" size="0.12 0.17 0.22" material="mat3" class="visual" name="chest_visual0" />
             <geom pos="0 0 0.53" type="cylinder" size="0.035 0.03" material="mat0" class="visual" name="chest_visual1" />
             <body name="head" pos="0 0 0.56">
-              <inertial pos="0.0236957 0 0.110435" mass="2.3" fullinertia="0.0135371 0.0119832 0.0135394 0 -8.13043e-05 0" />
+              <inertial pos="0.02369565217 0 0.1104347826" mass="2.3" fullinertia="0.01353706522 0.01198315217 0.01353942029 0 -8.130434783e-05 0" />
               <joint name="head_tilt" type="hinge" axis="0 1 0" damping="0.1" frictionloss="0.02" limited="true" range="-0.5 1" />
               <geom pos="0.02 0 0.11" type="box" size="0.085 0.1 0.09" material="mat3" class="visual" name="head_visual0" />
               <geom pos="0.105 0 0.12" type="box" size="0.01 0.08 0.035" material="mat4" class="visual" name="head_visual1" />
@@ -102,20 +102,20 @@
                 <joint name="r_shoulder_pitch" type="hinge" axis="0 -1 0" damping="0.5" frictionloss="0.1" limited="true" range="-1 2.8" />
                 <geom pos="0 0 0" type="sphere" size="0.06" material="mat0" class="visual" name="r_shoulder_link_visual0" />
                 <body name="r_shoulder_roll_link" pos="0 0 0">
-                  <inertial pos="0 0 -0.05" mass="1.3" fullinertia="0.00189583 0.00189583 0.001625 0 0 0" />
+                  <inertial pos="0 0 -0.05" mass="1.3" fullinertia="0.001895833333 0.001895833333 0.001625 0 0 0" />
                   <joint name="r_shoulder_roll" type="hinge" axis="1 0 0" damping="0.5" frictionloss="0.1" limited="true" range="-1.8 0.6" />
                   <geom pos="0 0 -0.05" type="cylinder" size="0.05 0.05" material="mat3" class="visual" name="r_shoulder_roll_link_visual0" />
                   <body name="r_upper_arm" pos="0 0 -0.1">
-                    <inertial pos="0 0 -0.113043" mass="2.3" fullinertia="0.0105879 0.0105879 0.002325 0 0 0" />
+                    <inertial pos="0 0 -0.1130434783" mass="2.3" fullinertia="0.01058786232 0.01058786232 0.002325 0 0 0" />
                     <joint name="r_upper_arm_yaw" type="hinge" axis="0 0 1" damping="0.3" frictionloss="0.05" limited="true" range="-2 2" />
                     <geom pos="0 0 -0.1" type="cylinder" size="0.045 0.1" material="mat3" class="visual" name="r_upper_arm_visual0" />
                     <geom pos="0 0 -0.2" type="sphere" size="0.05" material="mat0" class="visual" name="r_upper_arm_visual1" />
                     <body name="r_elbow_link" pos="0 0 -0.2">
-                      <inertial pos="0 0 -0.05" mass="1" fullinertia="0.00123333 0.00123333 0.0008 0 0 0" />
+                      <inertial pos="0 0 -0.05" mass="1" fullinertia="0.001233333333 0.001233333333 0.0008 0 0 0" />
                       <joint name="r_elbow_pitch" type="hinge" axis="0 -1 0" damping="0.3" frictionloss="0.05" limited="true" range="0 2.5" />
                       <geom pos="0 0 -0.05" type="cylinder" size="0.04 0.05" material="mat3" class="visual" name="r_elbow_link_visual0" />
                       <body name="r_forearm" pos="0 0 -0.1">
-                        <inertial pos="0 0 -0.09" mass="1.1" fullinertia="0.00330687 0.00330687 0.00067375 0 0 0" />
+                        <inertial pos="0 0 -0.09" mass="1.1" fullinertia="0.003306875 0.003306875 0.00067375 0 0 0" />
                         <joint name="r_forearm_yaw" type="hinge" axis="0 0 1" damping="0.1" frictionloss="0.02" limited="true" range="-2 2" />
                         <geom pos="0 0 -0.09" type="cylinder" size="0.035 0.09" material="mat3" class="visual" name="r_forearm_visual0" />
                         <body name="r_wrist_link" pos="0 0 -0.18">
@@ -123,7 +123,7 @@
                           <joint name="r_wrist_pitch" type="hinge" axis="0 -1 0" damping="0.05" frictionloss="0.01" limited="true" range="-1.2 1.2" />
                           <geom pos="0 0 0" type="sphere" size="0.032" material="mat0" class="visual" name="r_wrist_link_visual0" />
                           <body name="r_hand" pos="0 0 0">
-                            <inertial pos="0 0 -0.0881818" mass="0.55" fullinertia="0.00114027 0.0013511 0.000338333 0 0 0" />
+                            <inertial pos="0 0 -0.08818181818" mass="0.55" fullinertia="0.001140265152 0.001351098485 0.0003383333333 0 0 0" />
                             <joint name="r_wrist_roll" type="hinge" axis="1 0 0" damping="0.05" frictionloss="0.01" limited="true" range="-1 1" />
                             <geom pos="0 0 -0.03" type="cylinder" size="0.03 0.03" material="mat0" class="visual" name="r_hand_visual0" />
                             <geom pos="0 0 -0.11" type="box" size="0.0425 0.015 0.05" material="mat5" class="visual" name="r_hand_visual1" />
@@ -134,7 +134,7 @@
                               <geom pos="0 0 -0.0225" type="cylinder" size="0.009 0.0225" material="mat5" class="visual" name="r_index_proximal_visual0" />
                               <geom pos="0 0 -0.0225" type="capsule" size="0.009 0.0135" class="hand" name="r_index_proximal_collision0" />
                               <body name="r_index_distal" pos="0 0 -0.045">
-                                <inertial pos="0 0 -0.0175" mass="0.018" fullinertia="2.13275e-06 2.13275e-06 5.9049e-07 0 0 0" />
+                                <inertial pos="0 0 -0.0175" mass="0.018" fullinertia="2.132745e-06 2.132745e-06 5.9049e-07 0 0 0" />
                                 <joint name="r_index_pip" type="hinge" axis="1 0 0" damping="0.005" limited="true" range="0 1.8" />
                                 <geom pos="0 0 -0.0175" type="cylinder" size="0.0081 0.0175" material="mat5" class="visual" name="r_index_distal_visual0" />
                                 <geom pos="0 0 -0.0175" type="capsule" size="0.0081 0.0094" class="hand" name="r_index_distal_collision0" />
@@ -146,7 +146,7 @@
                               <geom pos="0 0 -0.025" type="cylinder" size="0.009 0.025" material="mat5" class="visual" name="r_middle_proximal_visual0" />
                               <geom pos="0 0 -0.025" type="capsule" size="0.009 0.016" class="hand" name="r_middle_proximal_collision0" />
                               <body name="r_middle_distal" pos="0 0 -0.05">
-                                <inertial pos="0 0 -0.019" mass="0.018" fullinertia="2.46124e-06 2.46124e-06 5.9049e-07 0 0 0" />
+                                <inertial pos="0 0 -0.019" mass="0.018" fullinertia="2.461245e-06 2.461245e-06 5.9049e-07 0 0 0" />
                                 <joint name="r_middle_pip" type="hinge" axis="1 0 0" damping="0.005" limited="true" range="0 1.8" />
                                 <geom pos="0 0 -0.019" type="cylinder" size="0.0081 0.019" material="mat5" class="visual" name="r_middle_distal_visual0" />
                                 <geom pos="0 0 -0.019" type="capsule" size="0.0081 0.0109" class="hand" name="r_middle_distal_collision0" />
@@ -158,7 +158,7 @@
                               <geom pos="0 0 -0.023" type="cylinder" size="0.009 0.023" material="mat5" class="visual" name="r_ring_proximal_visual0" />
                               <geom pos="0 0 -0.023" type="capsule" size="0.009 0.014" class="hand" name="r_ring_proximal_collision0" />
                               <body name="r_ring_distal" pos="0 0 -0.046">
-                                <inertial pos="0 0 -0.0175" mass="0.018" fullinertia="2.13275e-06 2.13275e-06 5.9049e-07 0 0 0" />
+                                <inertial pos="0 0 -0.0175" mass="0.018" fullinertia="2.132745e-06 2.132745e-06 5.9049e-07 0 0 0" />
                                 <joint name="r_ring_pip" type="hinge" axis="1 0 0" damping="0.005" limited="true" range="0 1.8" />
                                 <geom pos="0 0 -0.0175" type="cylinder" size="0.0081 0.0175" material="mat5" class="visual" name="r_ring_distal_visual0" />
                                 <geom pos="0 0 -0.0175" type="capsule" size="0.0081 0.0094" class="hand" name="r_ring_distal_collision0" />
@@ -170,7 +170,7 @@
                               <geom pos="0 0 -0.019" type="cylinder" size="0.009 0.019" material="mat5" class="visual" name="r_little_proximal_visual0" />
                               <geom pos="0 0 -0.019" type="capsule" size="0.009 0.01" class="hand" name="r_little_proximal_collision0" />
                               <body name="r_little_distal" pos="0 0 -0.038">
-                                <inertial pos="0 0 -0.015" mass="0.018" fullinertia="1.64524e-06 1.64524e-06 5.9049e-07 0 0 0" />
+                                <inertial pos="0 0 -0.015" mass="0.018" fullinertia="1.645245e-06 1.645245e-06 5.9049e-07 0 0 0" />
                                 <joint name="r_little_pip" type="hinge" axis="1 0 0" damping="0.005" limited="true" range="0 1.8" />
                                 <geom pos="0 0 -0.015" type="cylinder" size="0.0081 0.015" material="mat5" class="visual" name="r_little_distal_visual0" />
                                 <geom pos="0 0 -0.015" type="capsule" size="0.0081 0.0069" class="hand" name="r_little_distal_collision0" />
@@ -182,19 +182,19 @@
                               <geom pos="0 0 0" type="sphere" size="0.012" material="mat0" class="visual" name="r_thumb_base_visual0" />
                               <geom pos="0 0 0" type="sphere" size="0.012" class="hand" name="r_thumb_base_collision0" />
                               <body name="r_thumb_proximal" pos="0.01 0 0">
-                                <inertial pos="0.02 0 0" mass="0.035" fullinertia="1.75e-06 5.54167e-06 5.54167e-06 0 -2.32173e-22 0" />
+                                <inertial pos="0.02 0 0" mass="0.035" fullinertia="1.75e-06 5.541666667e-06 5.541666667e-06 0 0 0" />
                                 <joint name="r_thumb_mcp" type="hinge" axis="0 0 1" damping="0.01" limited="true" range="0 1.2" />
-                                <geom pos="0.02 0 0" quat="0.707105 0 0.707108 0" type="cylinder" size="0.01 0.02" material="mat5" class="visual" name="r_thumb_proximal_visual0" />
-                                <geom pos="0.02 0 0" quat="0.707105 0 0.707108 0" type="capsule" size="0.01 0.01" class="hand" name="r_thumb_proximal_collision0" />
+                                <geom pos="0.02 0 0" quat="0.7071067811 0 0.7071067813 0" type="cylinder" size="0.01 0.02" material="mat5" class="visual" name="r_thumb_proximal_visual0" />
+                                <geom pos="0.02 0 0" quat="0.7071067811 0 0.7071067813 0" type="capsule" size="0.01 0.01" class="hand" name="r_thumb_proximal_collision0" />
                                 <body name="r_thumb_distal" pos="0.04 0 0">
-                                  <inertial pos="0.015 0 0" mass="0.02" fullinertia="8.1e-07 1.905e-06 1.905e-06 0 -6.70494e-23 0" />
+                                  <inertial pos="0.015 0 0" mass="0.02" fullinertia="8.1e-07 1.905e-06 1.905e-06 0 0 0" />
                                   <joint name="r_thumb_ip" type="hinge" axis="0 0 1" damping="0.005" limited="true" range="0 1.4" />
-                                  <geom pos="0.015 0 0" quat="0.707105 0 0.707108 0" type="cylinder" size="0.009 0.015" material="mat5" class="visual" name="r_thumb_distal_visual0" />
-                                  <geom pos="0.015 0 0" quat="0.707105 0 0.707108 0" type="capsule" size="0.009 0.006" class="hand" name="r_thumb_distal_collision0" />
+                                  <geom pos="0.015 0 0" quat="0.7071067811 0 0.7071067813 0" type="cylinder" size="0.009 0.015" material="mat5" class="visual" name="r_thumb_distal_visual0" />
+                                  <geom pos="0.015 0 0" quat="0.7071067811 0 0.7071067813 0" type="capsule" size="0.009 0.006" class="hand" name="r_thumb_distal_collision0" />
                                 </body>
                               </body>
                             </body>
-                            <site name="r_ee" pos="0 0.015 -0.12" quat="0.4999981633974483 -0.5000018366025518 0.49999999999662686 0.49999999999662686" size="0.012" rgba="1 0.2 0.2 0.6" group="2" />
+                            <site name="r_ee" pos="0 0.015 -0.12" quat="0.49999999989744826 -0.5000000001025517 0.5 0.5" size="0.012" rgba="1 0.2 0.2 0.6" group="2" />
                           </body>
                         </body>
                       </body>
@@ -212,20 +212,20 @@
                 <joint name="l_shoulder_pitch" type="hinge" axis="0 -1 0" damping="0.5" frictionloss="0.1" limited="true" range="-1 2.8" />
                 <geom pos="0 0 0" type="sphere" size="0.06" material="mat0" class="visual" name="l_shoulder_link_visual0" />
                 <body name="l_shoulder_roll_link" pos="0 0 0">
-                  <inertial pos="0 0 -0.05" mass="1.3" fullinertia="0.00189583 0.00189583 0.001625 0 0 0" />
+                  <inertial pos="0 0 -0.05" mass="1.3" fullinertia="0.001895833333 0.001895833333 0.001625 0 0 0" />
                   <joint name="l_shoulder_roll" type="hinge" axis="-1 0 0" damping="0.5" frictionloss="0.1" limited="true" range="-1.8 0.6" />
                   <geom pos="0 0 -0.05" type="cylinder" size="0.05 0.05" material="mat3" class="visual" name="l_shoulder_roll_link_visual0" />
                   <body name="l_upper_arm" pos="0 0 -0.1">
-                    <inertial pos="0 0 -0.113043" mass="2.3" fullinertia="0.0105879 0.0105879 0.002325 0 0 0" />
+                    <inertial pos="0 0 -0.1130434783" mass="2.3" fullinertia="0.01058786232 0.01058786232 0.002325 0 0 0" />
                     <joint name="l_upper_arm_yaw" type="hinge" axis="0 0 -1" damping="0.3" frictionloss="0.05" limited="true" range="-2 2" />
                     <geom pos="0 0 -0.1" type="cylinder" size="0.045 0.1" material="mat3" class="visual" name="l_upper_arm_visual0" />
                     <geom pos="0 0 -0.2" type="sphere" size="0.05" material="mat0" class="visual" name="l_upper_arm_visual1" />
                     <body name="l_elbow_link" pos="0 0 -0.2">
-                      <inertial pos="0 0 -0.05" mass="1" fullinertia="0.00123333 0.00123333 0.0008 0 0 0" />
+                      <inertial pos="0 0 -0.05" mass="1" fullinertia="0.001233333333 0.001233333333 0.0008 0 0 0" />
                       <joint name="l_elbow_pitch" type="hinge" axis="0 -1 0" damping="0.3" frictionloss="0.05" limited="true" range="0 2.5" />
                       <geom pos="0 0 -0.05" type="cylinder" size="0.04 0.05" material="mat3" class="visual" name="l_elbow_link_visual0" />
                       <body name="l_forearm" pos="0 0 -0.1">
-                        <inertial pos="0 0 -0.09" mass="1.1" fullinertia="0.00330687 0.00330687 0.00067375 0 0 0" />
+                        <inertial pos="0 0 -0.09" mass="1.1" fullinertia="0.003306875 0.003306875 0.00067375 0 0 0" />
                         <joint name="l_forearm_yaw" type="hinge" axis="0 0 -1" damping="0.1" frictionloss="0.02" limited="true" range="-2 2" />
                         <geom pos="0 0 -0.09" type="cylinder" size="0.035 0.09" material="mat3" class="visual" name="l_forearm_visual0" />
                         <body name="l_wrist_link" pos="0 0 -0.18">
@@ -233,24 +233,24 @@
                           <joint name="l_wrist_pitch" type="hinge" axis="0 -1 0" damping="0.05" frictionloss="0.01" limited="true" range="-1.2 1.2" />
                           <geom pos="0 0 0" type="sphere" size="0.032" material="mat0" class="visual" name="l_wrist_link_visual0" />
                           <body name="l_hand" pos="0 0 0">
-                            <inertial pos="0 0 -0.07875" mass="0.6" fullinertia="0.000771563 0.00115125 0.000514688 0 0 0" />
+                            <inertial pos="0 0 -0.07875" mass="0.6" fullinertia="0.0007715625 0.00115125 0.0005146875 0 0 0" />
                             <joint name="l_wrist_roll" type="hinge" axis="-1 0 0" damping="0.05" frictionloss="0.01" limited="true" range="-1 1" />
                             <geom pos="0 0 -0.03" type="cylinder" size="0.03 0.03" material="mat0" class="visual" name="l_hand_visual0" />
                             <geom pos="0 0 -0.095" type="box" size="0.0525 0.015 0.035" material="mat1" class="visual" name="l_hand_visual1" />
                             <geom pos="0 0 -0.095" type="box" size="0.0525 0.015 0.035" class="hand" name="l_hand_collision0" />
                             <body name="l_finger_a" pos="0 0 -0.13">
-                              <inertial pos="0.012 0 -0.03" mass="0.05" fullinertia="2.01042e-05 1.56e-05 5.70417e-06 0 0 0" />
+                              <inertial pos="0.012 0 -0.03" mass="0.05" fullinertia="2.010416667e-05 1.56e-05 5.704166667e-06 0 0 0" />
                               <joint name="l_gripper" type="slide" axis="1 0 0" damping="2" limited="true" range="0 0.04" />
                               <geom pos="0.012 0 -0.03" type="box" size="0.006 0.0175 0.03" material="mat0" class="visual" name="l_finger_a_visual0" />
                               <geom pos="0.012 0 -0.03" type="box" size="0.006 0.0175 0.03" class="hand" name="l_finger_a_collision0" />
                             </body>
                             <body name="l_finger_b" pos="0 0 -0.13">
-                              <inertial pos="-0.012 0 -0.03" mass="0.05" fullinertia="2.01042e-05 1.56e-05 5.70417e-06 0 0 0" />
+                              <inertial pos="-0.012 0 -0.03" mass="0.05" fullinertia="2.010416667e-05 1.56e-05 5.704166667e-06 0 0 0" />
                               <joint name="l_gripper_mimic" type="slide" axis="-1 0 0" damping="2" limited="true" range="0 0.04" />
                               <geom pos="-0.012 0 -0.03" type="box" size="0.006 0.0175 0.03" material="mat0" class="visual" name="l_finger_b_visual0" />
                               <geom pos="-0.012 0 -0.03" type="box" size="0.006 0.0175 0.03" class="hand" name="l_finger_b_collision0" />
                             </body>
-                            <site name="l_ee" pos="0 0 -0.16" quat="0.4999981633974483 0.5000018366025518 0.49999999999662686 -0.49999999999662686" size="0.012" rgba="1 0.2 0.2 0.6" group="2" />
+                            <site name="l_ee" pos="0 0 -0.16" quat="0.49999999989744826 0.5000000001025517 0.5 -0.5" size="0.012" rgba="1 0.2 0.2 0.6" group="2" />
                           </body>
                         </body>
                       </body>

@@ -80,8 +80,10 @@ def mat_to_quat(m):
 
 
 def fmt(x):
-    """Numbers as the files show them: up to 6 significant decimals, no '-0'."""
-    s = "%.6g" % x
+    """Numbers as the files show them: up to 10 significant digits, no '-0'."""
+    if abs(x) < 1e-15:  # rounding noise of the rotations, e.g. cos(pi/2)
+        x = 0.0
+    s = "%.10g" % x
     if s in ("-0", "-0.0"):
         s = "0"
     return s
