@@ -75,7 +75,7 @@ struct IKSettings {
   bool exact_orientation_map = true;  // rows diag(I, J_l⁻¹R*ᵀ)(X − Y); false: (19)'s small-angle form
   DriftMethod drift = DriftMethod::Analytic;
   bool lookahead = true;              // discrete-time rows (docs/controller.md)
-  Vector6d band_margin = Vector6d::Constant(1e-6);  // [NUMERIC] m, rad
+  Vector6d band_margin = Vector6d::Constant(1e-5);  // [NUMERIC] m, rad: 20x the observed O(Δt³) error
 
   // joint limits (32)-(33)
   double joint_omega_n = 20.0, joint_xi = 1.0;

@@ -95,7 +95,7 @@ class BimanualRows {
   // by which both the damper and the look-ahead see the band shrunk
   bool lookahead = true;
   double dt = 1e-3;
-  Vector6d margin = Vector6d::Constant(1e-6);  // [NUMERIC] m, rad: covers the O(Δt³) kinematic nonlinearity
+  Vector6d margin = Vector6d::Constant(1e-5);  // [NUMERIC] m, rad: covers the O(Δt³) kinematic nonlinearity
 
   // d*_spring = d* + f ⊘ k (23); the band (24)-(25)
   Vector6d d_star_spring() const;
