@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 #include <utility>
 
 #include "duet/error.hpp"
@@ -130,13 +131,17 @@ JointSet Plant::joints(const std::vector<std::string>& names) const {
 }
 
 void Plant::set_torques(const JointSet& set, const Eigen::Ref<const VectorXd>& tau) {
+  if (tau.size() != set.size()) throw std::invalid_argument("Plant::set_torques: tau and joint set sizes differ");
   for (int k = 0; k < set.size(); ++k) {
     const int a = set.actuator[static_cast<size_t>(k)];
     if (a >= 0) tau_cmd_[a] = tau[k];
   }
 }
 
-void Plant::set_torques(const Eigen::Ref<const VectorXd>& tau) { tau_cmd_ = tau; }
+void Plant::set_torques(const Eigen::Ref<const VectorXd>& tau) {
+  if (tau.size() != tau_cmd_.size()) throw std::invalid_argument("Plant::set_torques: expected one torque per actuator");
+  tau_cmd_ = tau;
+}
 
 // τ_applied = clamp(τ_cmd, τ_low(q̇), τ_high(q̇)) at the current q̇ (SPEC §1). A NaN command stays NaN
 // and MuJoCo reports it (mjWARN_BADCTRL), which step() turns into a divergence.

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <new>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -129,6 +130,8 @@ TEST(PlantTorques, CommandsByNameReachTheirOwnMotors) {
   EXPECT_EQ(plant.commanded_torques()[actuator_index(plant, "torso_yaw")], -2.0);
   EXPECT_EQ(plant.commanded_torques()[actuator_index(plant, "head_tilt")], 3.0);
   EXPECT_EQ(plant.commanded_torques().cwiseAbs().sum(), 6.0);
+  EXPECT_THROW(plant.set_torques(set, VectorXd::Zero(2)), std::invalid_argument);
+  EXPECT_THROW(plant.set_torques(VectorXd::Zero(3)), std::invalid_argument);
   EXPECT_THROW(plant.joints({"no_such_joint"}), InputError);
   EXPECT_THROW(plant.joints({"base"}), InputError);  // the free joint is not 1-DoF
   EXPECT_EQ(plant.joints({"l_gripper_mimic"}).actuator[0], -1);

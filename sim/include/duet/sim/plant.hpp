@@ -87,6 +87,7 @@ class Plant {
 
   // --- commands ----------------------------------------------------------------------------------
   // Commanded torques for `set` (same order), held until changed. Joints without a motor are ignored.
+  // A size mismatch is a programming error: std::invalid_argument.
   void set_torques(const JointSet& set, const Eigen::Ref<const VectorXd>& tau);
   // Commanded torques of all actuated joints (actuator order).
   void set_torques(const Eigen::Ref<const VectorXd>& tau);
