@@ -8,6 +8,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 
 #include "commands.hpp"
@@ -167,6 +168,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   ik.reset(robot.q_home_qp);
   ik::InverseDynamicsStabilizer stabilizer(robot.model, ik::StabilizerGains::uniform(robot.model.nv(), s.stabilizer_omega));
   const int n = robot.model.nv();
+  std::unique_ptr<sim::SceneObject> object = sim::make_scene_object(s.object, robot.plant);
 
   RunResult result;
   result.out_dir = opt.out_dir.empty() ? (fs::path("runs") / (s.name + "-" + timestamp())).string() : opt.out_dir;
@@ -185,6 +187,8 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   add6("err_ref"), add6("err_plant"), add6("margin_ref"), add6("margin_plant");
   for (const char* c : {"qp_status", "outcome", "qp_iterations", "qp_active", "qp_solve_us", "cycle_us"}) cols.push_back(c);
   for (const std::string& j : robot.qp_joints) cols.push_back("tau_" + j);
+  if (object)
+    for (const char* c : {"obj_force", "obj_grasped", "obj_slack", "obj_torn", "obj_dropped"}) cols.push_back(c);
   CsvLog log;
   log.open((out / "log.csv").string(), cols);
 
@@ -194,7 +198,10 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   std::int64_t outside_ref = 0, outside_plant = 0, relaxed = 0, held = 0, cycles = 0;
   double sq_track = 0.0, max_q_violation_ref = 0.0, max_q_violation_plant = 0.0, max_tn_violation = 0.0;
   int max_iterations = 0;
-  LogHistogram solve_us, cycle_us;
+  LogHistogram solve_us, cycle_us, object_force;
+  double object_force_min = std::numeric_limits<double>::infinity(), object_force_max = 0.0;
+  std::int64_t object_slack_cycles = 0;
+  Vector6d spring_commanded = ik.settings().spring_f;
   std::string failure;
   int exit_code = kExitOk;
 
@@ -212,6 +219,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     if (ph.mode) ik.set_mode(*ph.mode == "task" ? ik::Mode::Task : ik::Mode::Constrained);
     if (ph.spring_force) ik.set_spring(*ph.spring_force, ik.settings().spring_k);
     if (ph.capture_relative_target) ik.capture_relative_target();
+    if (object && ph.grasp) object->set_grasp(robot.plant, *ph.grasp);
     // anchors: the trajectory's start pose, resolved from the current desired poses
     Anchors a_A{X_home_A, X_des_A, X_des_A};
     a_A.trajectory_start = make_generator(s.trajectory, s.trajectory, a_A)->sample(0.0).X;
@@ -273,6 +281,18 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
       break;
     }
 
+    if (object) {
+      object->update(robot.plant, t + s.dt);
+      if (s.phases[phase_index].measure) {
+        const double f = object->figures().force;
+        object_force.add(f);
+        object_force_min = std::min(object_force_min, f);
+        object_force_max = std::max(object_force_max, f);
+        object_slack_cycles += object->figures().slack;
+        spring_commanded = ik.settings().spring_f;
+      }
+    }
+
     // measurements after the step (time t + dt), in the base frame (the controller's W)
     const Isometry3d X_A = robot.plant.hand_pose_base(sim::Hand::right);
     const Isometry3d X_B = robot.plant.hand_pose_base(sim::Hand::left);
@@ -320,6 +340,14 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
       log.value(rep.solve_time_us);
       log.value(rep.cycle_time_us);
       log.values(tau);
+      if (object) {
+        const sim::ObjectFigures& of = object->figures();
+        log.value(of.force);
+        log.value(static_cast<int>(of.grasped));
+        log.value(static_cast<int>(of.slack));
+        log.value(static_cast<int>(of.torn));
+        log.value(static_cast<int>(of.dropped));
+      }
       if (!log.end_row()) {
         failure = "cannot write the log (disk full?)";
         exit_code = kExitRuntimeFailure;
@@ -368,6 +396,24 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   sm["joint_limits"]["max_violation_reference"] = std::max(0.0, max_q_violation_ref);
   sm["joint_limits"]["max_violation_plant"] = std::max(0.0, max_q_violation_plant);
   (void)max_tn_violation;
+  if (object) {
+    const sim::ObjectFigures& of = object->figures();
+    json& oj = sm["object"];
+    oj["type"] = s.object.type;
+    oj["torn"] = of.torn;
+    oj["tear_time"] = of.torn ? json(of.tear_time) : json(nullptr);
+    oj["dropped"] = of.dropped;
+    oj["drop_time"] = of.dropped ? json(of.drop_time) : json(nullptr);
+    oj["slack_cycles"] = object_slack_cycles;
+    oj["force"]["commanded"] = spring_commanded.head<3>().norm();
+    if (object_force.count()) {
+      oj["force"]["measured"] = {{"median", object_force.quantile(0.5)}, {"min", object_force_min}, {"max", object_force_max}};
+      const double fc = spring_commanded.head<3>().norm();
+      oj["force"]["relative_error"] = {{"median", fc > 0 ? object_force.quantile(0.5) / fc - 1.0 : 0.0},
+                                       {"min", fc > 0 ? object_force_min / fc - 1.0 : 0.0},
+                                       {"max", fc > 0 ? object_force_max / fc - 1.0 : 0.0}};
+    }
+  }
   sm["interrupted"] = g_signal != 0;
   sm["failure"] = failure.empty() ? json(nullptr) : json(failure);
 

@@ -1,5 +1,6 @@
 #include "scenario.hpp"
 
+#include "object_spec.hpp"
 #include "paths.hpp"
 
 #include <cmath>
@@ -209,7 +210,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   const std::filesystem::path base_dir = std::filesystem::absolute(path).parent_path();
 
   r.check_map(root, "", {"name", "description", "seed", "duration", "model", "control", "ik", "stabilizer",
-                         "trajectory", "phases", "log", "expect"});
+                         "trajectory", "phases", "object", "log", "expect"});
   Scenario s;
   s.file = path;
   s.name = r.string(root, "", "name", std::filesystem::path(path).stem().string());
@@ -296,7 +297,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
       const std::string p = "phases." + std::to_string(i);
       const YAML::Node n = ph[i];
       r.check_map(n, p, {"name", "duration", "primary", "secondary", "bimanual", "mode", "spring_force",
-                         "capture_relative_target"});
+                         "capture_relative_target", "grasp", "measure"});
       PhaseSpec phase;
       phase.name = r.string(n, p, "name", "phase" + std::to_string(i));
       const bool last = i + 1 == ph.size();
@@ -313,6 +314,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
       if (n["mode"]) phase.mode = r.choice(n, p, "mode", "", {"task", "constrained"});
       phase.spring_force = r.vector<6>(n, p, "spring_force", -1e4, 1e4);
       phase.capture_relative_target = r.boolean(n, p, "capture_relative_target", false);
+      if (n["grasp"]) phase.grasp = r.boolean(n, p, "grasp", true);
+      phase.measure = r.boolean(n, p, "measure", false);
       s.phases.push_back(phase);
     }
   } else {
@@ -334,6 +337,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     }
   }
   s.phases.back().duration = s.duration - s.phases.back().start;
+
+  if (const YAML::Node o = root["object"]) s.object = read_object_spec(r, o, "object");
 
   if (const YAML::Node l = root["log"]) {
     r.check_map(l, "log", {"every"});
@@ -417,9 +422,15 @@ std::string Scenario::resolved_yaml() const {
       emit_vec(out, *p.spring_force);
     }
     if (p.capture_relative_target) out << YAML::Key << "capture_relative_target" << YAML::Value << true;
+    if (p.grasp) out << YAML::Key << "grasp" << YAML::Value << *p.grasp;
+    if (p.measure) out << YAML::Key << "measure" << YAML::Value << true;
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;
+  if (object.type != "none") {
+    out << YAML::Key << "object" << YAML::Value;
+    emit_object_spec(out, object);
+  }
   out << YAML::Key << "log" << YAML::Value << YAML::BeginMap << YAML::Key << "every" << YAML::Value << log_every
       << YAML::EndMap;
   out << YAML::Key << "expect" << YAML::Value << YAML::BeginSeq;

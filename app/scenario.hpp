@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "duet/sim/scene_object.hpp"
 #include "duet/types.hpp"
 #include "yaml_reader.hpp"
 
@@ -52,6 +53,8 @@ struct PhaseSpec {
   std::optional<std::string> mode;  // task | constrained
   std::optional<Vector6d> spring_force;
   bool capture_relative_target = false;  // T := current reference relative pose at phase start
+  std::optional<bool> grasp;             // E2: grasp (true) or release (false) the object at phase start
+  bool measure = false;                  // E2: the object's force statistics are taken over this phase
 };
 
 struct Expectation {
@@ -104,6 +107,7 @@ struct Scenario {
 
   GeneratorSpec trajectory;
   std::vector<PhaseSpec> phases;
+  sim::ObjectParams object;  // E2; type "none" by default
 
   // log
   int log_every = 1;
