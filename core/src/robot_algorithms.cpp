@@ -16,7 +16,7 @@ namespace {
 
 using Inertia = RobotData::Inertia;
 
-// m1 ×m m2 = [ω1 × v2 + v1 × ω2; ω1 × ω2]  (motion cross product, Featherstone (2.31))
+// m1 ×m m2 = [ω1 × v2 + v1 × ω2; ω1 × ω2]  (motion cross product, Featherstone 2008, ch. 2)
 inline Vector6d cross_motion(const Vector6d& m1, const Vector6d& m2) {
   Vector6d r;
   r.head<3>() = m1.tail<3>().cross(m2.head<3>()) + m1.head<3>().cross(m2.tail<3>());
@@ -24,7 +24,7 @@ inline Vector6d cross_motion(const Vector6d& m1, const Vector6d& m2) {
   return r;
 }
 
-// m ×f f = [ω × F; ω × n + v × F]  (force cross product, Featherstone (2.32))
+// m ×f f = [ω × F; ω × n + v × F]  (force cross product, ch. 2)
 inline Vector6d cross_force(const Vector6d& m, const Vector6d& f) {
   Vector6d r;
   r.head<3>() = m.tail<3>().cross(f.head<3>());
@@ -32,7 +32,7 @@ inline Vector6d cross_force(const Vector6d& m, const Vector6d& f) {
   return r;
 }
 
-// Y [v; ω] = [m v − h × ω; I_O ω + h × v]  (spatial inertia about the origin, Featherstone (2.63))
+// Y [v; ω] = [m v − h × ω; I_O ω + h × v]  (spatial inertia about the origin, ch. 2)
 inline Vector6d apply(const Inertia& Y, const Vector6d& m) {
   Vector6d r;
   r.head<3>() = Y.m * m.head<3>() - Y.h.cross(m.tail<3>());
@@ -58,8 +58,6 @@ inline Matrix3d axis_rotation(const Vector3d& a, double q) {
   return R;
 }
 
-void update_inertias(const RobotModel& model, RobotData& data);
-
 // Body poses X_WB, motion subspaces S and inertias in W for q (the position pass shared by every
 // algorithm), skipped when q is the last one placed.
 void update_placements(const RobotModel& model, RobotData& data, const Eigen::Ref<const VectorXd>& q) {
@@ -68,40 +66,56 @@ void update_placements(const RobotModel& model, RobotData& data, const Eigen::Re
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     const RobotModel::Body& b = bodies[i];
     const double qi = q[b.idx_v];
-    // X_PB = X_PJ · joint motion
-    Matrix3d R_PB;
-    Vector3d p_PB = b.p_PJ;
-    if (b.prismatic) {
-      R_PB = b.R_PJ;
-      p_PB += b.axis_P * qi;
-    } else {
-      R_PB.noalias() = b.R_PJ * axis_rotation(b.axis_J, qi);
-    }
-    Vector3d a_W;
+    Matrix3d& R = data.R_WB[i];
+    Vector3d& p = data.p_WB[i];
+    // X_WJ = X_WP X_PJ (the joint frame at q = 0)
     if (b.parent < 0) {
-      data.R_WB[i] = R_PB;
-      data.p_WB[i] = p_PB;
-      a_W = b.axis_P;
+      R = b.R_PJ;
+      p = b.p_PJ;
     } else {
       const Matrix3d& R_WP = data.R_WB[b.parent];
-      data.R_WB[i].noalias() = R_WP * R_PB;
-      data.p_WB[i] = data.p_WB[b.parent];
-      data.p_WB[i].noalias() += R_WP * p_PB;
-      a_W.noalias() = R_WP * b.axis_P;
+      p = data.p_WB[b.parent];
+      p.noalias() += R_WP * b.p_PJ;
+      if (b.R_PJ_identity) {
+        R = R_WP;
+      } else {
+        R.noalias() = R_WP * b.R_PJ;
+      }
     }
+    // then the joint's motion: X_WB = X_WJ · (R(a, q), a q)
+    Vector3d a_W;
     if (b.prismatic) {
+      a_W.noalias() = R * b.axis_J;
+      p += a_W * qi;
       data.S[i] << a_W, Vector3d::Zero();
-    } else {
-      data.S[i] << data.p_WB[i].cross(a_W), a_W;
+      continue;
     }
+    if (b.axis_k >= 0) {
+      // a = ±e_k: rotate the two other columns, R e_i ← c R e_i + s R e_j, R e_j ← −s R e_i + c R e_j
+      // with (i, j, k) cyclic and s = sin(±q)
+      const int k = b.axis_k, ci = (k + 1) % 3, cj = (k + 2) % 3;
+      const double c = std::cos(qi), s = b.axis_sign * std::sin(qi);
+      const Vector3d e_i = R.col(ci), e_j = R.col(cj);
+      R.col(ci) = c * e_i + s * e_j;
+      R.col(cj) = c * e_j - s * e_i;
+      a_W = b.axis_sign * R.col(k);
+    } else {
+      const Matrix3d R_WJ = R;
+      R.noalias() = R_WJ * axis_rotation(b.axis_J, qi);
+      a_W.noalias() = R_WJ * b.axis_J;
+    }
+    data.S[i] << p.cross(a_W), a_W;
   }
-  update_inertias(model, data);
   data.q_placed = q;
   data.placed = true;
+  data.inertias_placed = false;
 }
 
-// Body inertias in W about its origin: c = p + R c_B, I_O = R I_C Rᵀ + m (|c|² 1 − c cᵀ).
+// Body inertias in W about its origin: c = p + R c_B, I_O = R I_C Rᵀ + m (|c|² 1 − c cᵀ), for the
+// bodies' last placement (only the dynamics need them).
 void update_inertias(const RobotModel& model, RobotData& data) {
+  if (data.inertias_placed) return;
+  data.inertias_placed = true;
   const auto& bodies = model.bodies();
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     const RobotModel::Body& b = bodies[i];
@@ -115,12 +129,13 @@ void update_inertias(const RobotModel& model, RobotData& data) {
   }
 }
 
-// RNEA (Featherstone Table 5.1) in W: V_i = V_λ + S_i q̇_i, A_i = A_λ + S_i q̈_i + V_i ×m S_i q̇_i with
+// RNEA (Featherstone 2008, ch. 5) in W: V_i = V_λ + S_i q̇_i, A_i = A_λ + S_i q̈_i + V_i ×m S_i q̇_i with
 // A_root = [−g; 0]; f_i = Y_i A_i + V_i ×f Y_i V_i; backwards τ_i = S_iᵀ f_i, f_λ += f_i.
 // `a` null means q̈ = 0.
 void rnea_pass(const RobotModel& model, RobotData& data, const Eigen::Ref<const VectorXd>& q,
                const Eigen::Ref<const VectorXd>& v, const double* a, VectorXd& tau) {
   update_placements(model, data, q);
+  update_inertias(model, data);
   const auto& bodies = model.bodies();
   Vector6d A_root;
   A_root << -model.gravity, Vector3d::Zero();
@@ -216,7 +231,7 @@ void frame_jacobian(const RobotModel& model, const RobotData& data, int frame, E
 Vector6d frame_acceleration_bias(const RobotModel& model, const RobotData& data, int frame) {
   const RobotModel::Frame& F = model.frames()[frame];
   if (F.body < 0) return Vector6d::Zero();
-  // classical acceleration of the frame's origin from the spatial one (Featherstone §2.11):
+  // classical acceleration of the frame's origin from the spatial one (Featherstone 2008, ch. 2):
   // a = A_O + α × p + ω × v_p, with v_p = v_O + ω × p
   const Vector3d p = frame_origin(F, data);
   const Vector6d& V = data.V[F.body];
@@ -232,9 +247,10 @@ Vector6d frame_acceleration_bias(const RobotModel& model, const RobotData& data,
 void crba(const RobotModel& model, RobotData& data, const Eigen::Ref<const VectorXd>& q) {
   assert(q.size() == model.nv());
   update_placements(model, data, q);
+  update_inertias(model, data);
   const auto& bodies = model.bodies();
   const int nb = static_cast<int>(bodies.size());
-  // composite inertias: all in W, so a subtree's is the plain sum (Featherstone Table 6.2)
+  // composite inertias: all in W, so a subtree's is the plain sum (CRBA, Featherstone 2008, ch. 6)
   for (int i = 0; i < nb; ++i) data.Ycrb[i] = data.Y[i];
   for (int i = nb - 1; i >= 0; --i) {
     const int parent = bodies[i].parent;

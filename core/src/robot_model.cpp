@@ -196,6 +196,13 @@ RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector
       body.p_PJ = X_PJ.p;
       body.axis_J = axis;
       body.axis_P = X_PJ.R * axis;
+      for (int k = 0; k < 3; ++k) {
+        if (std::abs(axis[k]) == 1.0) {
+          body.axis_k = k;
+          body.axis_sign = axis[k];
+        }
+      }
+      body.R_PJ_identity = X_PJ.R == Matrix3d::Identity();
       body.c_B.setZero();
       body.I_C_B.setZero();
       body.joint = joint.name;

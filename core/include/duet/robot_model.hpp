@@ -59,6 +59,9 @@ class RobotModel {
     Vector3d p_PJ;           // ... and origin
     Vector3d axis_J;         // unit joint axis in the body (= joint) frame
     Vector3d axis_P;         // the same axis in the parent body: R_PJ axis_J (constant)
+    int axis_k = -1;         // axis_J = axis_sign e_k (k = 0, 1, 2), or -1 for a general axis
+    double axis_sign = 1.0;
+    bool R_PJ_identity = false;  // joint origin without rotation (rpy = 0)
     double mass = 0.0;       // the body's merged links:
     Vector3d c_B;            //   centre of mass in B
     Matrix3d I_C_B;          //   rotational inertia about the centre of mass, B's axes
@@ -94,7 +97,7 @@ struct RobotData {
 
   // ---- the implementation's buffers, one entry per body (index as RobotModel::bodies()) ----
   // A spatial inertia about W's origin in W's axes: mass m, first moment h = m c, rotational
-  // inertia I_O about the origin (Featherstone 2008, §2.13).
+  // inertia I_O about the origin (Featherstone 2008, ch. 2).
   struct Inertia {
     double m = 0.0;
     Vector3d h = Vector3d::Zero();
@@ -106,9 +109,10 @@ struct RobotData {
   std::vector<Matrix3d> R_WB;   // body orientations
   std::vector<Vector3d> p_WB;   // body origins (= joint origins)
   std::vector<Vector6d> S;      // joint motion subspace, [linear at W's origin; angular], in W
-  std::vector<Inertia> Y;       // body inertias in W
+  std::vector<Inertia> Y;       // body inertias in W (computed by the dynamics only)
   VectorXd q_placed;            // the q of R_WB, p_WB, S, Y
   bool placed = false;
+  bool inertias_placed = false;
   // forward_kinematics: body spatial velocities and accelerations at q̈ = 0 without gravity
   std::vector<Vector6d> V;
   std::vector<Vector6d> A;
