@@ -14,6 +14,7 @@
 //                 keeps its working set between calls and warm-starts from it unless told not to.
 //   qp::Result    status, x, objective, multipliers, active set, iterations.
 
+#include <cstdint>
 #include <limits>
 #include <string_view>
 #include <vector>
@@ -64,6 +65,10 @@ struct Result {
   int iterations = 0;
   int active_rows = 0;    // rows in the final working set
   int active_bounds = 0;  // bounds in the final working set
+  // the final working set in the order it was built: row i as i, bound j as m + j (capacity n,
+  // reserved by Solver::resize)
+  std::vector<int> active;
+  bool warm_started = false;  // the solve began from the previous working set
 };
 
 class Solver {
@@ -82,8 +87,42 @@ class Solver {
   const Result& result() const { return result_; }
 
  private:
+  // One member of the working set: the constraint nᵀx ≥ b with n = sign·c_k, b = l_k (sign +1) or
+  // n = -c_k, b = -u_k (sign -1); k < m is a row of C, k ≥ m the bound of x_{k-m}.
+  struct Active {
+    int k = 0;
+    int sign = 1;
+    bool equality = false;  // l = u: never dropped, multiplier of either sign
+  };
+
+  bool validate(const Problem& p, bool check_matrices) const;
+  bool is_equality(const Problem& p, int k) const;
+  bool factorize(const Problem& p);           // L Lᵀ = H, J = L⁻ᵀ
+  void compute_row_scale(const Problem& p);   // 1/‖c_i‖
+  double normal_dot(const Problem& p, const Active& a, const double* v) const;  // nᵀv
+  double rhs(const Problem& p, const Active& a) const;                           // b
+  void compute_d(const Problem& p, const Active& a);                             // d = Jᵀn
+  void add_column(int n);                     // Givens on d, R(:,q) = d[0..q]
+  void drop(int n, int pos);                  // remove W[pos], re-triangularise R, rotate J
+  void readd_working_set(const Problem& p);   // warm start on new H, C
+  void primal_dual_from_working_set(const Problem& p);  // x, u on the working set (EQP)
+  void finish(const Problem& p, Status s, int iterations);
+
   Result result_;
-  // the implementation's workspace follows (see qp.cpp)
+  int nmax_ = 0, mmax_ = 0;  // sized capacity
+  int n_ = -1, m_ = -1;      // sizes of the last factorised problem
+  bool factor_valid_ = false;   // J_, R_ hold the factorisation of H_seen_, C_seen_ and W_
+  bool keep_working_set_ = false;
+  int updates_since_factorization_ = 0;
+
+  MatrixXd J_;  // nmax×nmax, J = L⁻ᵀQ (Goldfarb–Idnani 1983, §3)
+  MatrixXd R_;  // nmax×nmax, upper triangular: Qᵀ L⁻¹ N_W = [R; 0]
+  VectorXd H_seen_, C_seen_;  // the matrices J_ was built from, to detect an unchanged H, C
+  VectorXd row_scale_;        // m: 1/‖c_i‖ (1 for a zero row)
+  VectorXd x_, s_, d_, z_, r_, u_, v_, w_;  // iterate, C x, Jᵀn, step, R⁻¹d, multipliers, scratch
+  std::vector<Active> W_;            // the working set, capacity n
+  std::vector<Active> W_old_;        // scratch for readd_working_set
+  std::vector<std::int8_t> in_W_;    // m + n: 1 when the constraint is in W_
 };
 
 }  // namespace duet::qp

@@ -1,0 +1,172 @@
+// The solver against KKT conditions and known optima on seeded random problems, infeasible
+// problems built with a Farkas certificate, and warm starts against cold solves.
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <random>
+
+#include "random_qp.hpp"
+
+namespace duet::qp::testing {
+namespace {
+
+// DUET_QP_TEST_SCALE divides the problem counts (e.g. 4 under the sanitizers)
+int scaled(int count) {
+  const char* env = std::getenv("DUET_QP_TEST_SCALE");
+  const int divisor = env ? std::max(1, std::atoi(env)) : 1;
+  return std::max(1, count / divisor);
+}
+
+RandomSpec random_spec(std::mt19937_64& rng) {
+  RandomSpec s;
+  // sizes across the range, small ones more often
+  const int size_class = uniform_int(rng, 0, 9);
+  s.n = size_class < 5 ? uniform_int(rng, 1, 8) : (size_class < 8 ? uniform_int(rng, 9, 24) : uniform_int(rng, 25, 64));
+  const int mmax = size_class < 8 ? std::min(256, 6 * s.n + 8) : 256;
+  s.m = uniform_int(rng, 0, mmax);
+  const int shape = uniform_int(rng, 0, 9);
+  if (shape == 0) s.m = 0;  // bounds only
+  s.finite_bounds = shape == 1 ? 0 : (shape == 2 ? uniform_int(rng, 0, s.n) : -1);  // rows only, some
+  const int active = uniform_int(rng, 0, s.n);  // active sets of every size
+  s.active_rows = std::min(s.m, s.finite_bounds == 0 ? active : uniform_int(rng, 0, active));
+  s.active_bounds = std::min(active - s.active_rows, s.finite_bounds < 0 ? s.n : s.finite_bounds);
+  s.equalities = uniform_int(rng, 0, 3) == 0 ? uniform_int(rng, 0, s.active_rows) : 0;
+  if (s.m > 0 && uniform_int(rng, 0, 3) == 0) {
+    s.duplicates = uniform_int(rng, 1, 4);
+    s.combinations = uniform_int(rng, 0, 3);
+    s.zero_rows = uniform_int(rng, 0, 1);
+  }
+  s.condition = std::pow(10.0, uniform(rng, 0.0, 4.0));
+  return s;
+}
+
+TEST(QpRandom, KktHoldsAndOptimumIsFoundOnTenThousandProblems) {
+  std::mt19937_64 rng(20261213);
+  Solver solver;
+  const int count = scaled(10000);
+  double worst_kkt = 0.0, worst_x = 0.0;
+  int failures = 0;
+  for (int t = 0; t < count; ++t) {
+    const RandomSpec s = random_spec(rng);
+    const Generated gen = random_qp(rng, s);
+    solver.reset();
+    const Result& r = solver.solve(gen.p);
+    ASSERT_EQ(r.status, Status::Optimal) << "problem " << t << " n=" << s.n << " m=" << gen.p.m();
+    const KktResidual k = kkt_residual(gen.p, r);
+    const double dx = (r.x - gen.x_star).lpNorm<Eigen::Infinity>() / (1.0 + gen.x_star.lpNorm<Eigen::Infinity>());
+    worst_kkt = std::max(worst_kkt, k.worst());
+    worst_x = std::max(worst_x, dx);
+    if (k.worst() > 1e-9) {
+      ++failures;
+      ADD_FAILURE() << "problem " << t << " n=" << s.n << " m=" << gen.p.m() << " stat=" << k.stationarity
+                    << " primal=" << k.primal << " dual=" << k.dual << " compl=" << k.complementarity;
+    }
+    // x* is the unique minimiser: the objective agrees to rounding, x to within the amplification
+    // of the 1e-9 feasibility tolerance by the active set's conditioning
+    const double f_star = 0.5 * gen.x_star.dot(gen.p.H * gen.x_star) + gen.p.g.dot(gen.x_star);
+    EXPECT_NEAR(r.objective, f_star, 1e-9 * (1.0 + std::abs(f_star))) << "problem " << t;
+    EXPECT_LT(dx, 1e-5) << "problem " << t;
+    if (failures > 10) break;
+  }
+  RecordProperty("worst_kkt", std::to_string(worst_kkt));
+  std::printf("worst scaled KKT residual %.3g, worst relative x error %.3g over %d problems\n", worst_kkt, worst_x, count);
+}
+
+TEST(QpRandom, InfeasibleProblemsAreReportedInfeasible) {
+  std::mt19937_64 rng(7);
+  Solver solver;
+  const int count = scaled(2000);
+  for (int t = 0; t < count; ++t) {
+    const int n = uniform_int(rng, 1, 40);
+    const int k = uniform_int(rng, 1, std::min(n + 3, 12));
+    const Problem p = infeasible_qp(rng, n, k, uniform_int(rng, 0, 60), uniform_int(rng, 0, 1) == 1);
+    const Result& r = solver.solve(p);
+    ASSERT_EQ(r.status, Status::Infeasible) << "problem " << t << " n=" << n << " k=" << k;
+  }
+}
+
+TEST(QpRandom, InfeasibleBoundsAndEqualitiesAreReportedInfeasible) {
+  Solver solver;
+  // a row that no point of the box reaches: x ∈ [-1, 1]², x₀ + x₁ ≥ 2.5
+  Problem box(2, 1);
+  box.lb.setConstant(-1.0);
+  box.ub.setConstant(1.0);
+  box.C << 1.0, 1.0;
+  box.l[0] = 2.5;
+  EXPECT_EQ(solver.solve(box).status, Status::Infeasible);
+  // two equalities that contradict each other: x₀ + x₁ = 1 and 2x₀ + 2x₁ = 3
+  Problem eq(3, 2);
+  eq.C << 1.0, 1.0, 0.0, 2.0, 2.0, 0.0;
+  eq.l << 1.0, 3.0;
+  eq.u = eq.l;
+  EXPECT_EQ(solver.solve(eq).status, Status::Infeasible);
+  // a zero row that asks 0 ≥ 1
+  Problem zero(2, 1);
+  zero.l[0] = 1.0;
+  EXPECT_EQ(solver.solve(zero).status, Status::Infeasible);
+  // and the next solve, on a feasible problem, is optimal (nothing was kept)
+  Problem fine(2, 1);
+  fine.C << 1.0, 1.0;
+  fine.l[0] = 1.0;
+  const Result& r = solver.solve(fine);
+  ASSERT_EQ(r.status, Status::Optimal);
+  EXPECT_NEAR(r.x[0], 0.5, 1e-14);
+  EXPECT_NEAR(r.x[1], 0.5, 1e-14);
+  EXPECT_NEAR(r.y_rows[0], -0.5, 1e-14);
+}
+
+// a sequence in which g, the bounds and (half of the time) H and C drift: every warm-started
+// solve agrees with a cold solve of the same problem
+TEST(QpRandom, WarmStartReturnsTheColdAnswer) {
+  std::mt19937_64 rng(99);
+  std::normal_distribution<double> N01;
+  Solver warm, cold;
+  const int sequences = scaled(60);
+  int warm_solves = 0, infeasible = 0;
+  for (int sq = 0; sq < sequences; ++sq) {
+    RandomSpec s;
+    s.n = uniform_int(rng, 2, 30);
+    s.m = uniform_int(rng, 0, 3 * s.n);
+    s.active_rows = std::min(s.m, uniform_int(rng, 0, s.n / 2));
+    s.active_bounds = uniform_int(rng, 0, s.n - s.active_rows);
+    s.equalities = uniform_int(rng, 0, 1) ? std::min(1, s.active_rows) : 0;
+    Generated gen = random_qp(rng, s);
+    const bool drift_matrices = sq % 2 == 1;
+    warm.reset();
+    for (int step = 0; step < 40; ++step) {
+      Problem& p = gen.p;
+      for (int j = 0; j < p.n(); ++j) p.g[j] += 0.05 * N01(rng);
+      for (int i = 0; i < p.m(); ++i) {
+        const double shift = 0.02 * N01(rng);
+        p.l[i] += shift;
+        p.u[i] += p.l[i] == p.u[i] - shift ? shift : 0.02 * std::abs(N01(rng)) + shift;
+      }
+      if (drift_matrices) {
+        MatrixXd E = MatrixXd::Random(p.n(), p.n()) * 0.01;
+        p.H += E * E.transpose();
+        p.C += MatrixXd::Random(p.m(), p.n()) * 0.01;
+      }
+      const Result rw = warm.solve(p);
+      cold.reset();
+      const Result& rc = cold.solve(p);
+      // the drift may close the feasible set: then both must say so
+      ASSERT_EQ(rw.status, rc.status) << "sequence " << sq << " step " << step;
+      if (rc.status != Status::Optimal) {
+        ASSERT_EQ(rc.status, Status::Infeasible);
+        ++infeasible;
+        continue;
+      }
+      warm_solves += rw.warm_started;
+      EXPECT_LT((rw.x - rc.x).lpNorm<Eigen::Infinity>(), 1e-9 * (1.0 + rc.x.lpNorm<Eigen::Infinity>()))
+          << "sequence " << sq << " step " << step;
+      EXPECT_NEAR(rw.objective, rc.objective, 1e-9 * (1.0 + std::abs(rc.objective)));
+      EXPECT_LT(kkt_residual(p, rw).worst(), 1e-9);
+    }
+  }
+  EXPECT_GT(warm_solves, sequences * 20);
+  EXPECT_LT(infeasible, sequences * 4);
+}
+
+}  // namespace
+}  // namespace duet::qp::testing
