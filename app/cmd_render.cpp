@@ -37,6 +37,8 @@ struct RenderBenchOptions {
   int rounds = 5;
   double fps = 30.0;  // simulated-time schedule: steps per frame = 1 / (fps * timestep)
   std::string camera = "front";
+  bool no_shadows = false;
+  bool no_reflections = false;
 };
 
 struct ModelDeleter {
@@ -79,7 +81,11 @@ int run_render_bench(const RenderBenchOptions& o) {
   const mjModel* m = model.get();
   if (o.frames < o.rounds || o.rounds < 1) throw InputError("duet bench render", "--frames", "needs at least --rounds frames");
 
-  sim::RenderOptions render_options{.width = o.width, .height = o.height, .camera = sim::CameraView::named(o.camera)};
+  sim::RenderOptions render_options{.width = o.width,
+                                    .height = o.height,
+                                    .camera = sim::CameraView::named(o.camera),
+                                    .shadows = !o.no_shadows,
+                                    .reflections = !o.no_reflections};
   if (mj_name2id(m, mjOBJ_CAMERA, o.camera.c_str()) < 0) render_options.camera = sim::CameraView{};  // free camera
   sim::Renderer renderer(m, render_options);
   sim::BareRenderLoop bare(m, render_options);
@@ -145,6 +151,8 @@ int run_render_bench(const RenderBenchOptions& o) {
                         {"frames_per_path", per_round * o.rounds},
                         {"rounds", o.rounds},
                         {"steps_per_frame", steps_per_frame},
+                        {"shadows", render_options.shadows},
+                        {"reflections", render_options.reflections},
                         {"duet_fps", fps_duet},
                         {"bare_mujoco_fps", fps_bare},
                         {"ratio", ratio},
@@ -155,9 +163,10 @@ int run_render_bench(const RenderBenchOptions& o) {
                         {"checksum", sink.sum + bare_sum}};
     std::printf("%s\n", j.dump(2).c_str());
   } else {
-    std::printf("render %dx%d, camera %s, %s, %d steps per frame, %d frames per path in %d rounds\n", o.width,
+    std::printf("render %dx%d, camera %s, %s, %d steps per frame, %d frames per path in %d rounds%s%s\n", o.width,
                 o.height, render_options.camera.name.empty() ? "free" : o.camera.c_str(), path.c_str(), steps_per_frame,
-                per_round * o.rounds, o.rounds);
+                per_round * o.rounds, o.rounds, o.no_shadows ? ", no shadows" : "",
+                o.no_reflections ? ", no reflections" : "");
     std::printf("  duet renderer (step, render, markers, text, read, flip, sink): %8.2f frames/s  %7.2f ms/frame\n",
                 fps_duet, 1e3 / fps_duet);
     std::printf("  bare MuJoCo loop (step, updateScene, render, readPixels):      %8.2f frames/s  %7.2f ms/frame\n",
@@ -185,6 +194,8 @@ void add_render_commands(Commands& c) {
       ->capture_default_str();
   cmd->add_option("--camera", options->camera, "Camera of the model (a free camera if it has none by that name)")
       ->capture_default_str();
+  cmd->add_flag("--no-shadows", options->no_shadows, "Render without shadow maps (both paths)");
+  cmd->add_flag("--no-reflections", options->no_reflections, "Render without floor reflections (both paths)");
   cmd->callback([options, &code = c.exit_code] { code = run_render_bench(*options); });
 }
 

@@ -93,6 +93,8 @@ Renderer::Renderer(const mjModel* m, const RenderOptions& options) : model_(m) {
   // room for the model's geoms and sites, their decor, a ghost copy of them and the markers
   const int maxgeom = 2 * (m->ngeom + m->nsite + m->ntendon) + 256;
   mjv_makeScene(m, &scene_, maxgeom);
+  scene_.flags[mjRND_SHADOW] = options.shadows ? 1 : 0;
+  scene_.flags[mjRND_REFLECTION] = options.reflections ? 1 : 0;
   mjr_makeContext(m, &context_, options.font_scale);
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);
   if (context_.currentBuffer != mjFB_OFFSCREEN) {
@@ -138,17 +140,21 @@ void Renderer::add_marker(const PoseMarker& marker) {
     dropped_geoms_ += kGeomsPerMarker - 1;
     return;
   }
-  // three capsules from the centre along the columns of R_WM, 4 radii long
+  // three lines from the sphere's surface along the columns of R_WM, to 4 radii from the centre. [NUMERIC] Lines, not
+  // capsules: in software rendering each capsule costs as much as a sphere (~3 ms at 640x480 on
+  // llvmpipe under load), a line almost nothing. Width in pixels grows with the frame.
   const double length = 4.0 * marker.radius;
+  const double line_width = 2.0 + frame_.height / 240.0;
   for (int axis = 0; axis < 3; ++axis) {
     const float rgba[4] = {0.5f * (marker.rgba[0] + kAxisTint[axis][0]), 0.5f * (marker.rgba[1] + kAxisTint[axis][1]),
                            0.5f * (marker.rgba[2] + kAxisTint[axis][2]), marker.rgba[3]};
-    if (!add_geom(mjGEOM_CAPSULE, nullptr, nullptr, nullptr, rgba)) {
+    if (!add_geom(mjGEOM_LINE, nullptr, nullptr, nullptr, rgba)) {
       dropped_geoms_ += 2 - axis;
       return;
     }
+    const Vector3d base = marker.p_WM + marker.radius * marker.R_WM.col(axis);  // on the sphere
     const Vector3d tip = marker.p_WM + length * marker.R_WM.col(axis);
-    mjv_makeConnector(scene_.geoms + scene_.ngeom - 1, mjGEOM_CAPSULE, 0.2 * marker.radius, pos[0], pos[1], pos[2],
+    mjv_makeConnector(scene_.geoms + scene_.ngeom - 1, mjGEOM_LINE, line_width, base.x(), base.y(), base.z(),
                       tip.x(), tip.y(), tip.z());
   }
 }

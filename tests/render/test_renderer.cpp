@@ -79,11 +79,16 @@ TEST_F(RenderTest, MarkerIsPurpleWhereItsCentreProjects) {
   Renderer renderer(m(), {.width = 320, .height = 240, .camera = CameraView::named("front")});
   Overlay overlay;
   const Vector3d p_WM(-0.45, 0.0, 0.5);  // in front of the floor, clear of box and arm
-  overlay.markers.emplace_back(p_WM, Eigen::AngleAxisd(0.3, Vector3d::UnitZ()).toRotationMatrix(), 0.04);
+  // axes turned so that each makes the same angle with the line of sight: none projects onto the
+  // sphere's centre (they start on its surface, 0.82 radii off centre in the picture)
+  const int camid = mj_name2id(m(), mjOBJ_CAMERA, "front");
+  const Vector3d view = (p_WM - Eigen::Map<const Vector3d>(d()->cam_xpos + 3 * camid)).normalized();
+  const Matrix3d R_WM = Quaterniond::FromTwoVectors(Vector3d(1, 1, 1).normalized(), view).toRotationMatrix();
+  overlay.markers.emplace_back(p_WM, R_WM, 0.04);
   const Frame& frame = renderer.render(m(), d(), overlay);
   save_for_inspection(frame, "render_marker.png");
 
-  const auto uv = project(m(), d(), mj_name2id(m(), mjOBJ_CAMERA, "front"), p_WM, 320, 240);
+  const auto uv = project(m(), d(), camid, p_WM, 320, 240);
   const std::uint8_t* p = pixel_at(frame, uv);
   EXPECT_TRUE(is_purple(p)) << "at " << uv[0] << "," << uv[1] << ": " << int(p[0]) << " " << int(p[1]) << " "
                             << int(p[2]);

@@ -66,9 +66,13 @@ struct RenderOptions {
   int height = 480;
   CameraView camera;
   int font_scale = mjFONTSCALE_150;  // mjtFontScale of the overlay text
+  // Shadow maps and floor reflections cost most of a software-rendered frame (llvmpipe, 640x480,
+  // shadowsize 4096: about half for shadows, a fifth for reflections); turn them off for speed.
+  bool shadows = true;      // mjRND_SHADOW
+  bool reflections = true;  // mjRND_REFLECTION
 };
 
-// A pose drawn as a marker: sphere at p_WM, three axes along the columns of R_WM.
+// A pose drawn as a marker: sphere at p_WM, three line axes along the columns of R_WM.
 struct PoseMarker {
   Vector3d p_WM = Vector3d::Zero();
   Matrix3d R_WM = Matrix3d::Identity();
@@ -98,7 +102,7 @@ struct Overlay {
   }
 };
 
-// Number of mjvGeoms one marker adds to the scene (sphere + three axes).
+// Number of mjvGeoms one marker adds to the scene (sphere + three lines).
 inline constexpr int kGeomsPerMarker = 4;
 
 class Renderer {
