@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   int exit_code = kExitOk;
   Commands commands{root, bench, exit_code};
   add_run_commands(commands);
-  // add_qp_commands(commands);  (enabled by the QP work)
+  add_qp_commands(commands);
   add_model_commands(commands);
   add_render_commands(commands);
   add_cycle_commands(commands);
