@@ -76,6 +76,7 @@ class Plant {
   const mjModel& model() const { return *model_; }
   const mjData& data() const { return *data_; }
   mjData& mutable_data() { return *data_; }  // for scene objects and tests; call forward() after edits
+  mjModel& mutable_model() { return *model_; }  // for scene objects (eq_active, tendon springs, friction)
 
   // --- joints ------------------------------------------------------------------------------------
   // The actuated joints, in actuator order (34 for duet).

@@ -22,12 +22,13 @@ namespace duet::sim {
 struct ObjectParams {
   std::string type = "none";  // none | strip | boxes
   // the object's own parameters, filled by app/object_spec.cpp from the scenario's `object:` map
-  double stiffness = 0.0;        // N/m (strip: its elastic stiffness)
-  double tear_force = 0.0;       // N   (strip: tension above which it tears)
+  double stiffness = 0.0;        // N/m (strip: its elastic stiffness, the tendon spring k_object)
+  double damping = 0.0;          // N·s/m (strip: the tendon's damping while grasped)
+  double tear_force = 0.0;       // N   (strip: tension above which it tears; 0 = never)
   double slack_force = 0.0;      // N   (strip: tension below which it counts as slack)
   double drop_distance = 0.05;   // m   (boxes: a box this far from its place between the hands is dropped)
-  double friction = 1.0;         // palm–object friction
-  double mass = 0.0;             // kg per box
+  double friction = 1.0;         // palm–object sliding friction (boxes: set on the boxes and the hands)
+  double mass = 0.0;             // kg per box, 0 = as in the scene
 };
 
 struct ObjectFigures {
@@ -38,6 +39,9 @@ struct ObjectFigures {
   bool slack = false;       // this cycle
   bool dropped = false;
   double drop_time = -1.0;
+  double tear_tension = 0.0;  // N: the strip's tension in the cycle it tore
+  double force_right = 0.0;   // N: boxes: normal force of the right hand on the boxes
+  double force_left = 0.0;    // N: boxes: normal force of the left hand on the boxes
 };
 
 class SceneObject {
@@ -51,5 +55,19 @@ class SceneObject {
 // The object of `params.type` in the plant's scene (nullptr for "none"). Throws InputError when the
 // scene lacks the object's bodies, naming the scene file and what is missing.
 std::unique_ptr<SceneObject> make_scene_object(const ObjectParams& params, Plant& plant);
+
+// The paper strip of models/e2_strip.xml: the spatial tendon "strip" from r_ee to l_ee.
+//   grasp:   rest length L0 := the tendon's length now; spring k = params.stiffness switched on
+//   tension  T = k·(L − L_s) + b·L̇, what MuJoCo's tendon spring applied in the last step; the
+//            spring is one-sided (paper does not push): when L < L0 its rest length follows L
+//   tear     T > tear_force: the spring is removed and the tendon hidden; the time and T are kept
+//   slack    grasped, not torn, T < slack_force
+std::unique_ptr<SceneObject> make_strip(const ObjectParams& params, Plant& plant);
+
+// The three boxes of models/e2_boxes.xml (bodies e2_box0..2). Force: the mean of the two hands'
+// summed contact normal forces on the boxes (mj_contactForce over every hand–box contact).
+// At grasp each box's place in the right hand's frame (r_ee) is stored; while grasped, a box
+// farther than drop_distance from its place is dropped.
+std::unique_ptr<SceneObject> make_boxes(const ObjectParams& params, Plant& plant);
 
 }  // namespace duet::sim
