@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -70,6 +71,19 @@ inline std::array<double, 2> project(const mjModel* m, const mjData* d, int cami
   const Vector3d p_C = R_WC.transpose() * (p_W - p_WC);
   const double f = 0.5 * height / std::tan(0.5 * m->cam_fovy[camid] * M_PI / 180.0);  // pixels per unit
   return {0.5 * width + f * p_C.x() / -p_C.z(), 0.5 * height - f * p_C.y() / -p_C.z()};
+}
+
+// The marker's purple (0.6, 0.2, 0.8) is hue 280°; lit, translucent over other colours it stays
+// between violet and magenta, far from the scenes' greys, sky blue (~215°), browns and reds.
+inline bool is_marker_purple(const std::uint8_t* p) {
+  const double r = p[0] / 255.0, g = p[1] / 255.0, b = p[2] / 255.0;
+  const double max = std::max({r, g, b}), min = std::min({r, g, b});
+  if (max < 0.3 || (max - min) / max < 0.4) return false;  // too dark or too grey to tell
+  double hue = 0.0;
+  if (max == r) hue = 60.0 * std::fmod((g - b) / (max - min) + 6.0, 6.0);
+  else if (max == g) hue = 60.0 * ((b - r) / (max - min) + 2.0);
+  else hue = 60.0 * ((r - g) / (max - min) + 4.0);
+  return hue > 255.0 && hue < 315.0;
 }
 
 class RenderTest : public ::testing::Test {

@@ -23,8 +23,7 @@ std::uint64_t hash_pixels(const Frame& f) {
 
 bool is_red(const std::uint8_t* p) { return p[0] > 120 && p[1] < 50 && p[2] < 50; }
 bool is_blue(const std::uint8_t* p) { return p[2] > 120 && p[0] < 50 && p[1] < 50; }
-// the marker's purple (0.6, 0.2, 0.8): blue above red above green, all well apart
-bool is_purple(const std::uint8_t* p) { return p[2] > p[0] + 15 && p[0] > p[1] + 40 && p[2] > 120; }
+bool is_purple(const std::uint8_t* p) { return is_marker_purple(p); }
 
 int count_pixels(const Frame& f, const std::function<bool(const std::uint8_t*)>& pred) {
   int n = 0;
