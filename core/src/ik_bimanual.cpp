@@ -88,6 +88,7 @@ void BimanualIK::validate(const IKSettings& s) const {
   require(s.W2 >= 0.0 && s.W3 >= 0.0 && s.W2 + s.W3 > 0.0, "W2/W3", "must be >= 0 with W2 + W3 > 0 (H positive definite)");
   require(s.slack_weight > 0.0, "slack_weight", "must be > 0");
   require(s.hold_damping >= 0.0, "hold_damping", "must be >= 0");
+  require(s.qdd_max > 0.0, "qdd_max", "must be > 0");
   require(s.tn_knee >= 0.0 && s.tn_knee < 1.0, "tn_knee", "must be in [0, 1)");
   require(s.frame_primary == settings_.frame_primary && s.frame_secondary == settings_.frame_secondary, "frames",
           "the hand frames are fixed at construction");
@@ -99,6 +100,7 @@ void BimanualIK::apply_settings() {
   joint_limits_.xi = s.joint_xi;
   joint_limits_.lookahead = s.lookahead;
   joint_limits_.dt = s.dt;
+  joint_limits_.qdd_max = s.qdd_max;
   torque_speed_.include_h = s.torque_include_h;
   bimanual_rows_.omega_n = s.omega_n;
   bimanual_rows_.xi = s.xi;

@@ -22,10 +22,15 @@ DamperBounds damper_with_lookahead(double x, double xd, double x_low, double x_h
   DamperBounds b = damper_bounds(x, xd, x_low, x_high, omega_n, xi);
   conflict = false;
   if (!lookahead) return b;
+  // the damper ∩ the position look-ahead ∩ the invariant-set look-ahead; when the three do not meet,
+  // the first two; when those do not, the damper alone
   const DamperBounds la = lookahead_bounds(x, xd, x_low, x_high, dt);
+  const DamperBounds inv = invariant_set_bounds(x, xd, x_low, x_high, damper_slow_root(omega_n, xi), dt);
   const double lower = std::max(b.lower, la.lower), upper = std::min(b.upper, la.upper);
-  if (lower <= upper) return {lower, upper};
+  const double lower3 = std::max(lower, inv.lower), upper3 = std::min(upper, inv.upper);
+  if (lower3 <= upper3) return {lower3, upper3};
   conflict = true;
+  if (lower <= upper) return {lower, upper};
   return b;
 }
 
@@ -42,8 +47,9 @@ void JointLimitBounds::compute(const Eigen::Ref<const VectorXd>& q, const Eigen:
     bool conflict = false;
     const DamperBounds b =
         damper_with_lookahead(q[i], qd[i], q_low_[i], q_high_[i], omega_n, xi, lookahead, dt, conflict);
-    lower_[i] = b.lower;
-    upper_[i] = b.upper;
+    const double lower = std::max(b.lower, -qdd_max), upper = std::min(b.upper, qdd_max);
+    lower_[i] = lower <= upper ? lower : b.lower;
+    upper_[i] = lower <= upper ? upper : b.upper;
   }
 }
 

@@ -70,6 +70,8 @@ struct Stats {
   double tracking_error_time = 0.0;    // when
   int saturated = 0;                   // cycles in which the stabilizer hit the T-N curve
   int relaxed = 0, held = 0;
+  double max_qdd = 0.0;       // max |q̈_ref|
+  int conflicts = 0;          // look-ahead conflicts
 };
 
 double band_excess(const Vector6d& d, const Vector6d& lo, const Vector6d& hi) {
@@ -102,6 +104,8 @@ Stats run_sine(const IKSettings& settings, const SineRun& run) {
     const CycleReport& r = ik.step(desired);
     s.relaxed += r.outcome == CycleOutcome::Relaxed;
     s.held += r.outcome == CycleOutcome::Held;
+    s.max_qdd = std::max(s.max_qdd, ik.qdd_ref().cwiseAbs().maxCoeff());
+    s.conflicts += r.lookahead_conflicts;
 
     // T-N at the reference state the cycle started from: τ = M q̈ + h by RNEA
     rnea(m, check, q_ref, qd_ref, ik.qdd_ref());
@@ -185,6 +189,16 @@ TEST(ClosedLoop, ConstrainedModeKeepsBandAtLargerAmplitude) {
   run.amplitude = 0.45;
   const Stats s = run_sine(constrained(), run);
   EXPECT_LE(s.band_excess, 0.0);
+  expect_hard_limits(s);
+}
+
+TEST(ClosedLoop, ConstrainedModeKeepsTighterBandAtLargerAmplitude) {
+  IKSettings settings = constrained();
+  settings.delta_d << 0.005, 0.005, 0.005, kPi / 180, kPi / 180, kPi / 180;
+  SineRun run;
+  run.amplitude = 0.45;
+  const Stats s = run_sine(settings, run);
+  EXPECT_LE(s.band_excess, 0.0) << "max |qdd| " << s.max_qdd << " conflicts " << s.conflicts;
   expect_hard_limits(s);
 }
 

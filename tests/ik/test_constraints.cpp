@@ -72,6 +72,25 @@ TEST(Damper, LookaheadDoesNotBindFarFromBounds) {
   }
 }
 
+TEST(Damper, InvariantSetRowNeverBindsInsideTheSet) {
+  // anywhere inside the damper's invariant set (even at the bounds) the invariant-set look-ahead
+  // interval contains the damper's: the row only acts once the state has been pushed out of the set
+  test::Random rnd(25);
+  const double dt = 1e-3, lo = -0.015, hi = 0.015;
+  for (const double xi : {1.0, 1.5}) {
+    const double omega_n = 20.0, lambda = damper_slow_root(omega_n, xi);
+    for (int k = 0; k < 100000; ++k) {
+      const double x = rnd.uniform(lo, hi);
+      const DamperBounds v = damper_admissible_velocity(x, lo, hi, omega_n, xi);
+      const double xd = rnd.uniform(v.lower, v.upper);
+      const DamperBounds b = damper_bounds(x, xd, lo, hi, omega_n, xi);
+      const DamperBounds inv = invariant_set_bounds(x, xd, lo, hi, lambda, dt);
+      ASSERT_LE(inv.lower, b.lower + 1e-9);
+      ASSERT_GE(inv.upper, b.upper - 1e-9);
+    }
+  }
+}
+
 TEST(Damper, SlowRootIsTheSlowPoleOfTheClosedLoop) {
   for (const double xi : {1.0, 1.2, 3.0}) {
     const double w = 20.0, lambda = damper_slow_root(w, xi);

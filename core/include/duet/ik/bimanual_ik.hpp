@@ -24,6 +24,7 @@
 // The cycle allocates nothing once constructed (test CycleDoesNotAllocate).
 
 #include <chrono>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -79,6 +80,8 @@ struct IKSettings {
 
   // joint limits (32)-(33)
   double joint_omega_n = 20.0, joint_xi = 1.0;
+  // |q̈| cap (rad/s²): keeps d̈ nearly constant over a step (docs/controller.md); ∞ = off
+  double qdd_max = std::numeric_limits<double>::infinity();
   // T-N (34)-(35)
   bool torque_speed = true;
   bool torque_include_h = true;  // false: the paper's literal I q̈

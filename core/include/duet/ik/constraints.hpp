@@ -13,6 +13,8 @@
 //   bimanual (21)-(22): d_low − … ≤ G(X − Y) q̈ ≤ d_high − …, damper on d minus the drift, with the
 //     virtual spring (23)-(25): d_low/high = d*_spring ∓ Δd, d*_spring = d* + f ⊘ k.
 
+#include <limits>
+
 #include "duet/ik/relative_pose.hpp"
 #include "duet/types.hpp"
 
@@ -33,6 +35,15 @@ inline DamperBounds lookahead_bounds(double x, double xd, double x_low, double x
   const double s = 2.0 / (dt * dt);
   return {s * (x_low - x - xd * dt), s * (x_high - x - xd * dt)};
 }
+// The invariant-set look-ahead: bounds on a constant ẍ over Δt that keep the next state inside the
+// damper's invariant set (below): with x⁺ = x + ẋΔt + ½ẍΔt², ẋ⁺ = ẋ + ẍΔt,
+//   ẋ⁺ ≤ λ(x_high − x⁺)  ⇔  ẍ ≤ [λ(x_high − x − ẋΔt) − ẋ] / (Δt(1 + ½λΔt)),   and the mirror for x_low.
+// Inside the set it is looser than the damper (test InvariantSetRowNeverBindsInsideTheSet); it pulls
+// the state back when prediction errors of the nonlinear d(q) have pushed it out.
+inline DamperBounds invariant_set_bounds(double x, double xd, double x_low, double x_high, double lambda, double dt) {
+  const double s = 1.0 / (dt * (1.0 + 0.5 * lambda * dt));
+  return {(-lambda * (x - x_low + xd * dt) - xd) * s, (lambda * (x_high - x - xd * dt) - xd) * s};
+}
 // The velocities from which the damper keeps x in the band forever (its invariant set):
 // −λ (x − x_low) ≤ ẋ ≤ λ (x_high − x), λ = ω_n (ξ − √(ξ² − 1)) the slow root of s² + 2ξω_n s + ω_n².
 // Inside it the damper alone never lets x leave the band, in continuous time and under a zero-order
@@ -51,6 +62,9 @@ class JointLimitBounds {
   double omega_n = 20.0, xi = 1.0;
   bool lookahead = true;  // also keep q(t + Δt) inside (with q̈ held)
   double dt = 1e-3;
+  // |q̈| ≤ qdd_max (duet's addition, docs/controller.md), intersected with the damper's interval;
+  // where they do not meet the damper wins (the position limits are hard)
+  double qdd_max = std::numeric_limits<double>::infinity();
   void compute(const Eigen::Ref<const VectorXd>& q, const Eigen::Ref<const VectorXd>& qd);
   const VectorXd& lower() const { return lower_; }
   const VectorXd& upper() const { return upper_; }
