@@ -8,6 +8,7 @@
 //     ω_n²(x_low − x) − 2ξω_n ẋ ≤ ẍ ≤ ω_n²(x_high − x) − 2ξω_n ẋ
 //   one-step look-ahead (duet's discrete-time row, docs/controller.md): with q̈ held over Δt,
 //     x_low ≤ x + ẋΔt + ½ẍΔt² ≤ x_high   ⇔   2(x_low − x − ẋΔt)/Δt² ≤ ẍ ≤ 2(x_high − x − ẋΔt)/Δt²
+//   and the invariant-set look-ahead (the next state stays where the damper alone keeps x in band)
 //   joint limits (32)-(33): the damper on q, as the QP's simple bounds on q̈
 //   T-N (34)-(35): τ_low(q̇) − h ≤ M q̈ ≤ τ_high(q̇) − h   (h dropped when include_h is false)
 //   bimanual (21)-(22): d_low − … ≤ G(X − Y) q̈ ≤ d_high − …, damper on d minus the drift, with the
