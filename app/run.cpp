@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cmath>
@@ -19,6 +20,9 @@
 #include "duet/pose_generator.hpp"
 #include "duet/robot_model.hpp"
 #include "duet/sim/plant.hpp"
+#include "duet/sim/png.hpp"
+#include "duet/sim/render.hpp"
+#include "duet/sim/video.hpp"
 #include "duet/so3.hpp"
 #include "paths.hpp"
 #include "robot_setup.hpp"
@@ -192,6 +196,43 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   CsvLog log;
   log.open((out / "log.csv").string(), cols);
 
+  // ---- rendering: frames on a simulated-time schedule, outside the control computation
+  const RenderSettings& rs = opt.render;
+  std::unique_ptr<sim::Renderer> renderer;
+  std::unique_ptr<sim::VideoWriter> video;
+  std::unique_ptr<sim::PngSequence> pngs;
+  std::string video_error;
+  sim::Overlay overlay;
+  std::vector<double> stills = rs.stills;
+  std::sort(stills.begin(), stills.end());
+  std::size_t next_still = 0;
+  std::int64_t frames_total = 0, next_frame = 0;
+  if (rs.any()) {
+    sim::RenderOptions ro;
+    ro.width = rs.width;
+    ro.height = rs.height;
+    ro.camera = sim::CameraView::named(rs.camera);
+    renderer = std::make_unique<sim::Renderer>(&robot.plant.model(), ro);
+    if (rs.frames) pngs = std::make_unique<sim::PngSequence>(out / "frames");
+    if (rs.video) {
+      sim::VideoOptions vo;
+      vo.output = out / "video.mp4";
+      vo.log = out / "ffmpeg.log";
+      vo.width = rs.width;
+      vo.height = rs.height;
+      vo.fps = rs.fps;
+      vo.program = rs.ffmpeg;
+      try {
+        video = std::make_unique<sim::VideoWriter>(vo);
+      } catch (const RuntimeFailure& e) {
+        video_error = e.what();  // the run goes on; PNG frames still work
+        if (!opt.quiet) std::fprintf(stderr, "duet: video: %s\n", e.what());
+      }
+    }
+    if (rs.video || rs.frames) frames_total = static_cast<std::int64_t>(std::llround(s.duration * rs.fps));
+  }
+  std::int64_t frames_done = 0;
+
   // ---- run state
   const Vector6d tol = ik.settings().delta_d;
   Vector6d max_err_ref = Vector6d::Zero(), max_err_plant = Vector6d::Zero();
@@ -230,14 +271,63 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
                                  : std::make_unique<HoldGenerator>(X_des_B);
   };
 
+  // one frame of the current plant state, with the desired hand poses as markers and a text overlay
+  const auto draw = [&](double t_now, const Vector6d& err_ref_now) -> const sim::Frame& {
+    overlay.clear();
+    const Isometry3d X_WB = robot.plant.base_pose();
+    const Isometry3d XA = X_WB * X_des_A, XB = X_WB * X_des_B;
+    overlay.markers.emplace_back(XA.translation(), XA.linear());
+    overlay.markers.emplace_back(XB.translation(), XB.linear());
+    if (rs.ghost) {
+      const mjModel& m = robot.plant.model();
+      overlay.ghost_qpos.assign(robot.plant.data().qpos, robot.plant.data().qpos + m.nq);
+      for (int i = 0; i < robot.qp_set.size(); ++i)
+        overlay.ghost_qpos[static_cast<std::size_t>(robot.qp_set.qpos_adr[static_cast<std::size_t>(i)])] = ik.q_ref()[i];
+    }
+    char right[256];
+    const Vector6d tol_now = 0.5 * (ik.d_high() - ik.d_low());
+    std::snprintf(right, sizeof right, "%.2f s\n%s%s\n%.1f / %.1f mm\n%.2f / %.2f deg", t_now,
+                  std::string(ik::to_string(ik.settings().mode)).c_str(), ik.settings().bimanual ? "" : " (bimanual off)",
+                  err_ref_now.head<3>().cwiseAbs().maxCoeff() * 1e3, tol_now.head<3>().minCoeff() * 1e3,
+                  err_ref_now.tail<3>().cwiseAbs().maxCoeff() * kRad2Deg, tol_now.tail<3>().minCoeff() * kRad2Deg);
+    overlay.text_left = "time\nmode\nrelative position error\nrelative orientation error";
+    overlay.text_right = right;
+    return renderer->render(&robot.plant.model(), &robot.plant.mutable_data(), overlay);
+  };
+  const auto render_due = [&](double t_now, const Vector6d& err_now) {
+    if (!renderer) return;
+    while (next_frame < frames_total && t_now + 1e-9 >= static_cast<double>(next_frame) / rs.fps) {
+      const sim::Frame& f = draw(t_now, err_now);
+      if (video && video_error.empty()) {
+        const sim::VideoStatus vs = video->write(f);
+        if (!vs.ok()) video_error = vs.message;
+      }
+      if (pngs) {
+        const sim::PngStatus ps = pngs->write(f);
+        if (!ps.ok && video_error.empty()) video_error = ps.message;
+      }
+      ++next_frame;
+      ++frames_done;
+    }
+    while (next_still < stills.size() && t_now + 1e-9 >= stills[next_still]) {
+      char name[64];
+      std::snprintf(name, sizeof name, "still_%.3f.png", stills[next_still]);
+      const sim::PngStatus ps = sim::write_png(out / name, draw(t_now, err_now));
+      if (!ps.ok && video_error.empty()) video_error = ps.message;
+      ++next_still;
+    }
+  };
+
   SignalGuard signals;
   const bool progress = !opt.quiet && isatty(STDERR_FILENO);
   const auto wall_start = std::chrono::steady_clock::now();
   auto last_progress = wall_start;
   const auto total_cycles = static_cast<std::int64_t>(std::llround(s.duration / s.dt));
 
+  render_due(0.0, Vector6d::Zero());
   for (std::int64_t k = 0; k < total_cycles; ++k) {
     if (g_signal) break;
+    if (!stills.empty() && next_still == stills.size() && !rs.video && !rs.frames) break;  // all stills taken
     const double t = static_cast<double>(k) * s.dt;
     while (!entered || (phase_index + 1 < s.phases.size() && t >= s.phases[phase_index + 1].start - 1e-12)) {
       if (entered) ++phase_index;
@@ -324,6 +414,8 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     max_q_violation_plant = std::max({max_q_violation_plant, (ql - q).maxCoeff(), (q - qh).maxCoeff()});
     ++cycles;
 
+    render_due(t + s.dt, err_ref);
+
     if (k % s.log_every == 0) {
       log.value(t + s.dt);
       log.value(static_cast<int>(phase_index));
@@ -359,7 +451,11 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
       if (now - last_progress > std::chrono::milliseconds(500)) {
         last_progress = now;
         const double wall = std::chrono::duration<double>(now - wall_start).count();
-        std::fprintf(stderr, "\r%s  t = %7.2f / %.2f s  (%.1fx real time)  ", s.name.c_str(), t, s.duration, t / wall);
+        if (frames_total)
+          std::fprintf(stderr, "\r%s  t = %7.2f / %.2f s  (%.1fx real time)  frames %lld / %lld  ", s.name.c_str(), t,
+                       s.duration, t / wall, static_cast<long long>(frames_done), static_cast<long long>(frames_total));
+        else
+          std::fprintf(stderr, "\r%s  t = %7.2f / %.2f s  (%.1fx real time)  ", s.name.c_str(), t, s.duration, t / wall);
       }
     }
   }
@@ -370,6 +466,11 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   if (!log_ok && exit_code == kExitOk) {
     failure = "cannot write the log (disk full?)";
     exit_code = kExitRuntimeFailure;
+  }
+
+  if (video) {
+    const sim::VideoStatus vs = video->close();
+    if (!vs.ok() && video_error.empty()) video_error = vs.message;
   }
 
   // ---- summary
@@ -413,6 +514,16 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
                                        {"min", fc > 0 ? object_force_min / fc - 1.0 : 0.0},
                                        {"max", fc > 0 ? object_force_max / fc - 1.0 : 0.0}};
     }
+  }
+  if (renderer) {
+    json& rj = sm["render"];
+    rj["camera"] = rs.camera;
+    rj["width"] = rs.width;
+    rj["height"] = rs.height;
+    rj["fps"] = rs.fps;
+    rj["frames"] = frames_done;
+    rj["video"] = video ? json((out / "video.mp4").string()) : json(nullptr);
+    rj["error"] = video_error.empty() ? json(nullptr) : json(video_error);
   }
   sm["interrupted"] = g_signal != 0;
   sm["failure"] = failure.empty() ? json(nullptr) : json(failure);

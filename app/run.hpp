@@ -16,15 +16,29 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <vector>
 
 #include "scenario.hpp"
 
 namespace duet::app {
 
+struct RenderSettings {
+  bool video = false;          // video.mp4 (H.264 yuv420p, fragmented MP4) by the ffmpeg program
+  bool frames = false;         // frames/frame_NNNNNN.png
+  std::vector<double> stills;  // simulated times of single PNG stills (still_<t>.png); ends the run
+                               // after the last one
+  std::string camera = "front";
+  int width = 640, height = 480;
+  double fps = 30.0;
+  bool ghost = false;          // the IK reference posture as a translucent ghost
+  std::string ffmpeg = "ffmpeg";
+  bool any() const { return video || frames || !stills.empty(); }
+};
+
 struct RunOptions {
   std::string out_dir;     // empty: runs/<name>-<YYYYmmdd-HHMMSS>
   bool quiet = false;      // no progress line
-  std::string dump_qp_dir; // when set: every QP as one JSON line of DIR/qp.jsonl
+  RenderSettings render;
 };
 
 struct RunResult {
