@@ -126,7 +126,7 @@ struct CycleReport {
 
 class BimanualIK {
  public:
-  // Throws InputError for unknown frames or inconsistent settings.
+  // Throws InputError for unknown frames or inconsistent settings. `model` must outlive the IK.
   BimanualIK(const RobotModel& model, const IKSettings& settings);
 
   // Reference = q0 at rest; q0 is also the posture of the null-space task. Captures T when the
