@@ -212,6 +212,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     ro.width = rs.width;
     ro.height = rs.height;
     ro.camera = sim::CameraView::named(rs.camera);
+    ro.font_scale = rs.width < 800 ? mjFONTSCALE_100 : mjFONTSCALE_150;  // the overlay keeps to a corner
     renderer = std::make_unique<sim::Renderer>(&robot.plant.model(), ro);
     if (rs.frames) pngs = std::make_unique<sim::PngSequence>(out / "frames");
     if (rs.video) {
