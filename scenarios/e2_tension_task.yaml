@@ -1,0 +1,62 @@
+# E2 — paper strip held between the hands under a commanded tension (paper Section V-B), the
+# baseline: the relative pose of the hands is only the 6-D task (27)-(29) about the spring target
+# d*_spring = d* + f ⊘ k, no inequality band (SPEC §2). Same strip, same k, same motion as
+# e2_tension_constrained.yaml: when the move asks past the reach, the hands' distance is not held,
+# so the tension leaves ±25 % of f (at 5 N: +42 %; with task gains K = 400 the strip tears).
+name: e2_tension_task
+description: paper strip at 5 N through lift and move beyond the workspace (task)
+seed: 1
+duration: 16
+model: {mjcf: models/e2_strip.xml}
+control: {dt: 0.001, substeps: 1}
+object:
+  type: strip
+  stiffness: 300        # N/m, k_object
+  damping: 1            # N·s/m
+  tear_force: 12        # N
+  slack_force: 1        # N
+ik:
+  mode: task
+  bimanual: false
+  relative_target: home
+  tolerance: {position: 0.001, orientation_deg: 0.5}
+  damper: {omega_n: 20, xi: 1}
+  gains:
+    K: [100, 100, 100, 100, 100, 100]
+    D: [20, 20, 20, 20, 20, 20]
+  weights: {task: [1, 1, 1, 0.1, 0.1, 0.1], smoothing: 1.0e-4, posture: 1.0e-4}
+  spring:
+    force: [0, 0, 5, 0, 0, 0]            # N: +z pulls (tension)
+    stiffness: [261, 261, 261, 100, 100, 100]   # N/m: k = k_eff, calibrated
+stabilizer: {omega: 100}
+phases:
+  - name: approach                 # each hand 1 cm toward the other, bimanual off
+    duration: 2
+    primary: {type: min_jerk, to: {from: home, offset: [0, 0.01, 0]}, duration: 1.5}
+    secondary: {type: min_jerk, to: {from: home, offset: [0, -0.01, 0]}, duration: 1.5}
+  - name: grasp                    # hold the ends; the spring target stretches the strip by f/k
+    duration: 2
+    bimanual: true
+    capture_relative_target: true
+    grasp: true
+    primary: {type: hold, at: phase_start}
+  - name: hold
+    duration: 2
+    measure: true
+    primary: {type: hold, at: phase_start}
+  - name: lift_and_move            # beyond the reach at its end
+    duration: 4
+    measure: true
+    primary: {type: min_jerk, to: {from: phase_start, offset: [0.42, 0, 0.3]}, duration: 3}
+  - name: back
+    duration: 4
+    measure: true
+    primary: {type: min_jerk, to: {from: home, offset: [0, 0.01, 0]}, duration: 3}
+  - name: release
+    bimanual: false
+    grasp: false
+    primary: {type: hold, at: phase_start}
+expect:
+  - qp.held_cycles == 0
+  # the claim: the tension is not held within ±25 % of f (measured: +42 % at 5 N, +81 % at 3 N)
+  - object.force.relative_error.max > 0.25

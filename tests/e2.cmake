@@ -1,0 +1,6 @@
+# E2 force variants (include from tests/CMakeLists.txt after cli.cmake, which defines
+# duet_scenario_variant): the strip's tension claim at the other commanded forces, same calibrated
+# k of e2_tension_constrained.yaml (the file itself runs f = 5 N); the task baseline at 3 N.
+duet_scenario_variant(e2_tension_constrained_3N e2_tension_constrained.yaml "ik.spring.force=[0, 0, 3, 0, 0, 0]")
+duet_scenario_variant(e2_tension_constrained_8N e2_tension_constrained.yaml "ik.spring.force=[0, 0, 8, 0, 0, 0]")
+duet_scenario_variant(e2_tension_task_3N e2_tension_task.yaml "ik.spring.force=[0, 0, 3, 0, 0, 0]")
