@@ -21,14 +21,21 @@
   </material>
   <link name="base_link">
     <inertial>
-      <origin xyz="0 0 0.205" rpy="0 0 0" />
+      <origin xyz="0.05 0 0.1764285714" rpy="0 0 0" />
       <mass value="56" />
-      <inertia ixx="1.077066667" ixy="0" ixz="0" iyy="1.482066667" iyz="0" izz="1.875" />
+      <inertia ixx="0.9626857143" ixy="0" ixz="0.158" iyy="1.386352381" iyz="0" izz="1.660333333" />
     </inertial>
     <visual>
       <origin xyz="0 0 0.2" rpy="0 0 0" />
       <geometry>
         <box size="0.5 0.4 0.26" />
+      </geometry>
+      <material name="mat0" />
+    </visual>
+    <visual>
+      <origin xyz="0.14 0 0.12" rpy="0 0 0" />
+      <geometry>
+        <box size="0.2 0.3 0.1" />
       </geometry>
       <material name="mat0" />
     </visual>
@@ -47,7 +54,7 @@
       <material name="mat1" />
     </visual>
     <visual>
-      <origin xyz="-0.22 0 0.04" rpy="0 0 0" />
+      <origin xyz="-0.22 0 0.043" rpy="0 0 0" />
       <geometry>
         <sphere radius="0.04" />
       </geometry>
@@ -66,7 +73,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="-0.22 0 0.04" rpy="0 0 0" />
+      <origin xyz="-0.22 0 0.043" rpy="0 0 0" />
       <geometry>
         <sphere radius="0.04" />
       </geometry>

@@ -249,11 +249,18 @@ JAW = (0.012, 0.035, 0.06)  # x (thickness), y, z (length)
 JAW_GAP0 = 0.006            # half gap between the jaws at l_gripper = 0
 
 # base and torso links
+# The base stands on three points: the wheels and the front caster. The battery pack sits low and ahead
+# of the axle so that the robot's COM stays in front of the wheels (x ≈ 0.05 m at home) whatever the
+# arms do; the rear caster is an anti-tip guard 3 mm above the floor. (Four coplanar contacts would
+# make the load split depend on sub-millimetre soft-contact penetrations: the base then rocks between
+# the casters and the wheels lose their grip.)
+REAR_CASTER_GAP = 0.003
 BASE_LINK = [
-    Shape("box", (0.50, 0.40, 0.26), (0, 0, 0.20), mass=54.0, rgba=DARK),  # batteries low
+    Shape("box", (0.50, 0.40, 0.26), (0, 0, 0.20), mass=34.0, rgba=DARK),
+    Shape("box", (0.20, 0.30, 0.10), (0.14, 0, 0.12), mass=20.0, contact=False, rgba=DARK),  # batteries
     Shape("box", (0.30, 0.30, 0.02), (0, 0, 0.34), mass=2.0, contact=False, rgba=GREY),
     Shape("sphere", (CASTER_RADIUS,), (CASTER_X, 0, CASTER_RADIUS), mass=0.0, rgba=GREY),
-    Shape("sphere", (CASTER_RADIUS,), (-CASTER_X, 0, CASTER_RADIUS), mass=0.0, rgba=GREY),
+    Shape("sphere", (CASTER_RADIUS,), (-CASTER_X, 0, CASTER_RADIUS + REAR_CASTER_GAP), mass=0.0, rgba=GREY),
 ]
 WHEEL = [Shape("cylinder", (WHEEL_RADIUS, 0.05), (0, 0, 0), ALONG_Y, mass=2.0, rgba=(0.1, 0.1, 0.1, 1))]
 TORSO_LINKS = {
@@ -585,7 +592,8 @@ def write_mjcf(urdf_path, home, path):
             ("visual", dict(contype="0", conaffinity="0", group="1", mass="0")),
             ("wheel", dict(contype="1", conaffinity="0", group="3", condim="3", friction="1.0 0.005 0.0001",
                            rgba="0.1 0.1 0.1 0")),
-            ("caster", dict(contype="1", conaffinity="0", group="3", condim="1", friction="0 0 0",
+            # priority 1: the caster's condim 1 (frictionless) wins over the floor's condim 3
+            ("caster", dict(contype="1", conaffinity="0", group="3", condim="1", friction="0 0 0", priority="1",
                             rgba="0.5 0.5 0.5 0")),
             ("hand", dict(contype="2", conaffinity="0", group="3", condim="4", friction="1.0 0.02 0.001",
                           solref="0.01 1", rgba="0.8 0.7 0.6 0")),

@@ -323,9 +323,21 @@ TEST(HomePose, OnlyTheWheelsAndCastersTouchAnything) {
     if (body.rfind("wheel_", 0) == 0) ++wheels;
     if (body == "base_link") ++casters;
   }
+  // three-point stance: both wheels and the front caster; the rear caster is a guard above the floor
   EXPECT_GE(wheels, 2);
-  EXPECT_EQ(casters, 2);
+  EXPECT_EQ(casters, 1);
   EXPECT_EQ(wheels + casters, d.ncon);
+  for (int i = 0; i < d.ncon; ++i) {
+    const mjContact& c = d.contact[i];
+    const int other = c.geom1 == floor ? c.geom2 : c.geom1;
+    if (m.geom_bodyid[other] != mj_name2id(&m, mjOBJ_BODY, "base_link")) continue;
+    EXPECT_GT(d.geom_xpos[3 * other], 0.0) << "the touching caster must be the front one";
+    EXPECT_EQ(c.dim, 1) << "casters are frictionless";
+  }
+  // the robot's COM is ahead of the wheel axle, inside the wheels-front-caster triangle
+  const int base = mj_name2id(&m, mjOBJ_BODY, "base_link");
+  EXPECT_GT(d.subtree_com[3 * base], 0.03);
+  EXPECT_LT(d.subtree_com[3 * base], 0.15);
 }
 
 // Table I moves the primary hand ±0.35 m from home: straight ahead that leaves the arm's reach (the

@@ -1,5 +1,5 @@
 // sim's MuJoCo plant: loading errors, the T-N curve on every command, divergence reporting, state
-// readings, no allocation per step, and the robot standing at home under gravity compensation.
+// readings, no allocation per step. The standing tests are in standing_test.cpp.
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -32,8 +32,13 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
+// the replaced operator new takes its memory from malloc, so free is the matching release (GCC's
+// mismatched-new-delete check cannot see the replacement)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace duet::sim {
 namespace {
@@ -234,75 +239,6 @@ TEST(PlantStep, SteppingAllocatesNothing) {
   }
   g_count_allocations = false;
   EXPECT_EQ(g_allocations.load(), 0);
-}
-
-// The acceptance test of the robot brief: arms held at home by a gravity-compensating PD (MuJoCo's
-// qfrc_bias as the compensation), wheels by a velocity loop, head/hand/gripper by PD, for 10 s.
-TEST(PlantStanding, RobotStandsAtHomeUnderGravityCompensatedPd) {
-  Plant plant = Plant::load(kScene);
-  const mjModel& m = plant.model();
-  const mjData& d = plant.data();
-  const JointSet& joints = plant.actuated();
-  const int n = joints.size();
-  VectorXd q_home(n), q(n), qd(n), tau(n), kp(n), kd(n);
-  plant.read_q(joints, q_home);
-  // A joint that drives a mimic joint (the gripper's second finger, <equality><joint>: q_b = c0 + c1 q_a)
-  // also carries that joint's bias and inertia, mapped through the coupling: h_a + c1 h_b, M_aa + c1² M_bb.
-  std::vector<int> mimic_dof(static_cast<size_t>(n), -1);
-  std::vector<double> mimic_gain(static_cast<size_t>(n), 0.0);
-  for (int e = 0; e < m.neq; ++e) {
-    if (m.eq_type[e] != mjEQ_JOINT) continue;
-    for (int i = 0; i < n; ++i) {
-      if (m.jnt_dofadr[m.eq_obj2id[e]] != joints.dof_adr[static_cast<size_t>(i)]) continue;
-      mimic_dof[static_cast<size_t>(i)] = m.jnt_dofadr[m.eq_obj1id[e]];
-      mimic_gain[static_cast<size_t>(i)] = m.eq_data[mjNEQDATA * e + 1];
-    }
-  }
-  auto coupled = [&](const mjtNum* per_dof, int i) {
-    const size_t k = static_cast<size_t>(i);
-    const double own = per_dof[joints.dof_adr[k]];
-    return mimic_dof[k] < 0 ? own : own + mimic_gain[k] * per_dof[mimic_dof[k]];
-  };
-  // gains scaled by the joint's own inertia (diagonal of M at home): ω = 30 rad/s, ξ = 1
-  const double omega = 30.0;
-  for (int i = 0; i < n; ++i) {
-    const size_t k = static_cast<size_t>(i);
-    const int dof = joints.dof_adr[k];
-    double M_ii = d.qM[m.dof_Madr[dof]];
-    if (mimic_dof[k] >= 0) M_ii += mimic_gain[k] * mimic_gain[k] * d.qM[m.dof_Madr[mimic_dof[k]]];
-    const bool wheel = joints.names[static_cast<size_t>(i)].rfind("wheel_", 0) == 0;
-    kp[i] = wheel ? 0.0 : omega * omega * M_ii;  // wheels: velocity loop to zero speed
-    kd[i] = 2.0 * omega * M_ii;
-  }
-  const Vector3d p_base0 = plant.base_pose().translation();
-  double base_drift = 0.0, joint_drift = 0.0;
-  Eigen::Index worst = 0;
-  const int steps = static_cast<int>(std::lround(10.0 / plant.timestep()));
-  take_mujoco_warnings();
-  for (int k = 0; k < steps; ++k) {
-    plant.read_q(joints, q);
-    plant.read_qd(joints, qd);
-    for (int i = 0; i < n; ++i) {
-      const double bias = coupled(d.qfrc_bias, i);  // gravity + Coriolis
-      tau[i] = bias + kp[i] * (q_home[i] - q[i]) - kd[i] * qd[i];
-    }
-    plant.set_torques(tau);
-    const StepStatus s = plant.step(1);
-    ASSERT_TRUE(s.ok()) << describe(s);
-    base_drift = std::max(base_drift, (plant.base_pose().translation() - p_base0).norm());
-    plant.read_q(joints, q);
-    Eigen::Index i_max = 0;
-    const double drift = (q - q_home).cwiseAbs().maxCoeff(&i_max);
-    if (drift > joint_drift) joint_drift = drift, worst = i_max;
-  }
-  EXPECT_LT(base_drift, 1e-3);
-  EXPECT_LT(joint_drift, 1e-3) << joints.names[static_cast<size_t>(worst)];
-  EXPECT_LT(plant.base_velocity().norm(), 1e-4);
-  EXPECT_TRUE(take_mujoco_warnings().empty());
-  for (int w = 0; w < mjNWARNING; ++w) EXPECT_EQ(d.warning[w].number, 0) << "warning " << w;
-  RecordProperty("base_drift_m", std::to_string(base_drift));
-  RecordProperty("joint_drift_rad", std::to_string(joint_drift));
-  std::printf("standing 10 s: base drift %.3g m, max joint drift %.3g rad\n", base_drift, joint_drift);
 }
 
 }  // namespace
