@@ -58,7 +58,7 @@ TEST_P(Algorithms, JacobianMatchesFiniteDifferenceOfFramePoses) {
       }
     }
   }
-  EXPECT_LT(worst, 1e-8);  // central difference: O(eps²) + roundoff 1e-16/eps; observed ~1e-10
+  EXPECT_LT(worst, 3e-9);  // central difference: O(eps²) + roundoff 1e-16/eps; observed 2.3e-10
 }
 
 TEST_P(Algorithms, FrameVelocityIsJacobianTimesV) {
@@ -96,7 +96,7 @@ TEST_P(Algorithms, AccelerationBiasMatchesFiniteDifferenceOfJacobianAlongV) {
       worst = std::max(worst, (bias - fd).cwiseAbs().maxCoeff() / (1.0 + fd.norm()));
     }
   }
-  EXPECT_LT(worst, 1e-7);  // observed ~1e-9
+  EXPECT_LT(worst, 2e-9);  // observed 1.9e-10
 }
 
 TEST_P(Algorithms, MassMatrixEqualsRneaColumns) {
@@ -112,7 +112,7 @@ TEST_P(Algorithms, MassMatrixEqualsRneaColumns) {
       rnea(m, data, q, v, VectorXd::Unit(m.nv(), j));
       M_rnea.col(j) = data.tau - data.h;
     }
-    EXPECT_LT((data.M - M_rnea).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + data.M.norm()));
+    EXPECT_LT((data.M - M_rnea).cwiseAbs().maxCoeff(), 2e-14 * (1.0 + data.M.norm()));  // observed 1.5e-15
     EXPECT_LT((data.M - data.M.transpose()).cwiseAbs().maxCoeff(), 1e-15 * data.M.norm());
     EXPECT_GT(data.M.llt().matrixL().toDenseMatrix().diagonal().minCoeff(), 0.0);  // positive definite
   }
@@ -152,7 +152,7 @@ TEST_P(Algorithms, KineticEnergyRateEqualsGravityPower) {
     const double rate = (kinetic(q + dt * v, v + dt * qdd) - kinetic(q - dt * v, v - dt * qdd)) / (2 * dt);
     worst = std::max(worst, std::abs(rate - power) / (1.0 + std::abs(power)));
   }
-  EXPECT_LT(worst, 1e-7);  // observed ~1e-9
+  EXPECT_LT(worst, 5e-9);  // observed 4.5e-10
 }
 
 // Gravity torques are the gradient of the potential energy −Σ m gᵀ c (c from the bodies' frames).
@@ -176,7 +176,7 @@ TEST_P(Algorithms, GravityTorqueIsPotentialEnergyGradient) {
     const VectorXd g = data.h;
     for (int j = 0; j < m.nv(); ++j) {
       const VectorXd e = eps * VectorXd::Unit(m.nv(), j);
-      EXPECT_NEAR(g[j], (potential(q + e) - potential(q - e)) / (2 * eps), 1e-7 * (1.0 + g.norm()));
+      EXPECT_NEAR(g[j], (potential(q + e) - potential(q - e)) / (2 * eps), 1e-7 * (1.0 + g.norm()));  // observed 8.5e-9 (1 + norm)
     }
   }
 }
