@@ -17,7 +17,7 @@
       <geom contype="1" conaffinity="0" group="3" condim="3" friction="1.0 0.005 0.0001" rgba="0.1 0.1 0.1 0" />
     </default>
     <default class="caster">
-      <geom contype="1" conaffinity="0" group="3" condim="1" friction="0 0 0" rgba="0.5 0.5 0.5 0" />
+      <geom contype="1" conaffinity="0" group="3" condim="1" friction="0 0 0" priority="1" rgba="0.5 0.5 0.5 0" />
     </default>
     <default class="hand">
       <geom contype="2" conaffinity="0" group="3" condim="4" friction="1.0 0.02 0.001" solref="0.01 1" rgba="0.8 0.7 0.6 0" />
@@ -53,13 +53,14 @@
     <camera name="side" pos="0.45 -2.9 0.95" xyaxes="1 0 0 0 0.12 1" fovy="45" />
     <body name="base_link">
       <freejoint name="base" />
-      <inertial pos="0 0 0.205" mass="56" fullinertia="1.077066667 1.482066667 1.875 0 0 0" />
+      <inertial pos="0.05 0 0.1764285714" mass="56" fullinertia="0.9626857143 1.386352381 1.660333333 0 0.158 0" />
       <geom pos="0 0 0.2" type="box" size="0.25 0.2 0.13" material="mat0" class="visual" name="base_link_visual0" />
-      <geom pos="0 0 0.34" type="box" size="0.15 0.15 0.01" material="mat1" class="visual" name="base_link_visual1" />
-      <geom pos="0.22 0 0.04" type="sphere" size="0.04" material="mat1" class="visual" name="base_link_visual2" />
-      <geom pos="-0.22 0 0.04" type="sphere" size="0.04" material="mat1" class="visual" name="base_link_visual3" />
+      <geom pos="0.14 0 0.12" type="box" size="0.1 0.15 0.05" material="mat0" class="visual" name="base_link_visual1" />
+      <geom pos="0 0 0.34" type="box" size="0.15 0.15 0.01" material="mat1" class="visual" name="base_link_visual2" />
+      <geom pos="0.22 0 0.04" type="sphere" size="0.04" material="mat1" class="visual" name="base_link_visual3" />
+      <geom pos="-0.22 0 0.043" type="sphere" size="0.04" material="mat1" class="visual" name="base_link_visual4" />
       <geom pos="0.22 0 0.04" type="sphere" size="0.04" class="caster" name="base_link_collision1" />
-      <geom pos="-0.22 0 0.04" type="sphere" size="0.04" class="caster" name="base_link_collision2" />
+      <geom pos="-0.22 0 0.043" type="sphere" size="0.04" class="caster" name="base_link_collision2" />
       <body name="wheel_left_link" pos="0 0.25 0.1">
         <inertial pos="0 0 0" mass="2" fullinertia="0.005416666667 0.01 0.005416666667 0 0 0" />
         <joint name="wheel_left" type="hinge" axis="0 1 0" damping="0.05" limited="false" />

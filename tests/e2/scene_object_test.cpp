@@ -5,6 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "duet/error.hpp"
@@ -196,6 +200,24 @@ TEST(Boxes, BoxLeavingItsPlaceInTheHandFrameIsADropOnlyWhileGrasped) {
   boxes->update(plant, 0.3);
   EXPECT_TRUE(boxes->figures().dropped);
   EXPECT_EQ(boxes->figures().drop_time, 0.3);
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(SceneObjects, CommittedE2ScenesAreWhatTheGeneratorWritesFromTheRobotScene) {
+  const std::filesystem::path out = std::filesystem::temp_directory_path() / "duet_e2_scenes_test";
+  std::filesystem::remove_all(out);
+  const std::string cmd = "python3 " + kModels + "/tools/gen_e2_scenes.py --out " + out.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  for (const char* name : {"e2_strip.xml", "e2_boxes.xml"})
+    EXPECT_EQ(slurp((out / name).string()), slurp(kModels + "/" + name))
+        << name << " is stale: run python3 models/tools/gen_e2_scenes.py";
+  std::filesystem::remove_all(out);
 }
 
 TEST(SceneObjects, AnObjectMissingFromTheSceneIsAnInputError) {
