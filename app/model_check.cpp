@@ -3,7 +3,6 @@
 #include "model_check.hpp"
 
 #include <mujoco/mujoco.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <chrono>
@@ -17,6 +16,8 @@
 #include "duet/error.hpp"
 #include "duet/robot_model.hpp"
 #include "duet/sim/mujoco_errors.hpp"
+#include "duet/sim/plant.hpp"
+#include "robot_setup.hpp"
 #include "paths.hpp"
 
 namespace duet::app {
@@ -35,47 +36,13 @@ constexpr double kUnlimitedSpeed = 2.0;    // [NUMERIC] rad/s for joints without
 using RowMajor3Xd = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>;
 using RowMajorXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-// the QP's joints, [torso 3, right arm 8, left arm 8] (SPEC §2)
-const std::vector<std::string>& qp_joints() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> v{"torso_yaw", "torso_pitch", "torso_roll"};
-    for (const char* side : {"r_", "l_"})
-      for (const char* j : {"shoulder_yaw", "shoulder_pitch", "shoulder_roll", "upper_arm_yaw", "elbow_pitch",
-                            "forearm_yaw", "wrist_pitch", "wrist_roll"})
-        v.push_back(std::string(side) + j);
-    return v;
-  }();
-  return names;
-}
-
-// models/home_pose.yaml: a map joint name -> value
-std::map<std::string, double> read_pose(const std::string& path) {
-  std::map<std::string, double> pose;
-  try {
-    const YAML::Node root = YAML::LoadFile(path);
-    if (!root.IsMap()) throw InputError(path, "", "expected a map of joint name -> value");
-    for (const auto& kv : root) pose[kv.first.as<std::string>()] = kv.second.as<double>();
-  } catch (const YAML::BadFile&) {
-    throw InputError(path, "", "cannot open the pose file");
-  } catch (const YAML::Exception& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1), "", "bad pose file: " + e.msg);
-  }
-  return pose;
-}
-
-struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-struct DataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
 
 // Both models of the same robot and the maps between them.
 struct Pair {
   std::string urdf, mjcf;
   std::unique_ptr<RobotModel> core;
-  std::unique_ptr<mjModel, ModelDeleter> m;
-  std::unique_ptr<mjData, DataDeleter> d;
+  sim::ModelPtr m;
+  sim::DataPtr d;
   std::vector<int> qpos_adr, dof_adr;  // of core's joints, in core's order
   int base_qpos = -1;                  // the robot's free joint
   int site[2] = {-1, -1};              // r_ee, l_ee
@@ -90,14 +57,11 @@ Pair load_pair(const std::string& urdf_rel, const std::string& mjcf_rel, HeldVal
   Pair p;
   p.urdf = data_path(urdf_rel).string();
   p.mjcf = data_path(mjcf_rel).string();
-  const std::vector<std::string>& joints = qp_joints();
+  const std::vector<std::string>& joints = qp_joint_names();
   // core first, the QP joints only, to learn which MuJoCo bodies are the URDF's links
   const RobotModel probe = RobotModel::from_urdf(p.urdf, joints);
 
-  sim::install_mujoco_handlers();
-  char error[1000] = "";
-  p.m.reset(mj_loadXML(p.mjcf.c_str(), nullptr, error, sizeof error));
-  if (!p.m) throw InputError(p.mjcf, "", std::string("MuJoCo cannot load the scene: ") + error);
+  p.m = sim::load_model(p.mjcf);
   p.d.reset(mj_makeData(p.m.get()));
   const mjModel* m = p.m.get();
 
@@ -311,7 +275,7 @@ struct RbdCalls::Impl {
 };
 
 RbdCalls::RbdCalls(const std::string& urdf, const std::string& mjcf, const std::string& home_pose) {
-  const std::map<std::string, double> home = read_pose(data_path(home_pose).string());
+  const std::map<std::string, double> home = read_home_pose(data_path(home_pose).string());
   auto home_value = [&](const std::string& name, double lo, double hi) {
     const auto it = home.find(name);
     return it != home.end() ? it->second : std::clamp(0.0, lo, hi);

@@ -81,18 +81,31 @@ RobotSetup RobotSetup::load(const std::string& urdf, const std::string& mjcf, co
   r.plant.set_joint_state(r.qp_set, r.q_home_qp, VectorXd::Zero(r.qp_set.size()));
   r.plant.set_joint_state(r.other_set, r.q_home_other, VectorXd::Zero(r.other_set.size()));
 
-  // PD gains of the held joints: critically damped at ω on the joint's own diagonal inertia
-  // [NUMERIC] ω = 30 rad/s keeps ω·dt well below 1 at the plant's timestep
+  // PD gains of the held joints, critically damped at ω on the joint's own diagonal inertia.
+  // [NUMERIC] ω = 10 rad/s: the torso and arms couple into these joints, and diagonal gains much
+  // stiffer than that make the hand hop (docs/robot.md). The wheels hold the base with a velocity
+  // loop (through the floor a wheel moves ~0.5 kg·m², not its own 0.01): 10 N·m·s/rad, and a weak
+  // position term against creep.
   const mjModel& m = r.plant.model();
   const mjData& d = r.plant.data();
-  const double omega = 30.0;
+  const double omega = 10.0;
   r.kp_other.resize(r.other_set.size());
   r.kd_other.resize(r.other_set.size());
+  r.coupled_dof_.assign(static_cast<std::size_t>(r.other_set.size()), -1);
   for (int i = 0; i < r.other_set.size(); ++i) {
+    const std::string& name = others[static_cast<std::size_t>(i)];
     const int dof = r.other_set.dof_adr[static_cast<std::size_t>(i)];
+    if (name.rfind("wheel", 0) == 0) {
+      r.kp_other[i] = 5.0;
+      r.kd_other[i] = 10.0;
+      continue;
+    }
     const double inertia = d.qM[m.dof_Madr[dof]];
     r.kp_other[i] = inertia * omega * omega;
     r.kd_other[i] = 2.0 * inertia * omega;
+    // a joint coupled to this one by an equality (the gripper's mimic finger): its load is ours
+    const int mimic = mj_name2id(&m, mjOBJ_JOINT, (name + "_mimic").c_str());
+    if (mimic >= 0) r.coupled_dof_[static_cast<std::size_t>(i)] = m.jnt_dofadr[mimic];
   }
   r.q_other_.resize(r.other_set.size());
   r.qd_other_.resize(r.other_set.size());
@@ -106,7 +119,9 @@ void RobotSetup::hold_other_joints() {
   const mjData& d = plant.data();
   for (int i = 0; i < other_set.size(); ++i) {
     const int dof = other_set.dof_adr[static_cast<std::size_t>(i)];
-    tau_other_[i] = kp_other[i] * (q_home_other[i] - q_other_[i]) - kd_other[i] * qd_other_[i] + d.qfrc_bias[dof];
+    const int coupled = coupled_dof_[static_cast<std::size_t>(i)];
+    tau_other_[i] = kp_other[i] * (q_home_other[i] - q_other_[i]) - kd_other[i] * qd_other_[i] + d.qfrc_bias[dof] +
+                    (coupled >= 0 ? d.qfrc_bias[coupled] : 0.0);
   }
   plant.set_torques(other_set, tau_other_);
 }

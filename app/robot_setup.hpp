@@ -30,12 +30,14 @@ struct RobotSetup {
   // Paths are resolved with data_path(). Throws InputError for a missing or bad file.
   static RobotSetup load(const std::string& urdf, const std::string& mjcf, const std::string& home_file);
 
-  // τ = kp (q_home − q) − kd q̇ + bias on the joints outside the QP (wheels: their position at home).
+  // τ = kp (q_home − q) − kd q̇ + bias on the joints outside the QP (wheels: their position at home;
+  // the gripper also carries its mimic finger's bias).
   void hold_other_joints();
 
  private:
   RobotSetup(RobotModel m, sim::Plant p) : model(std::move(m)), plant(std::move(p)) {}
   VectorXd q_other_, qd_other_, tau_other_;
+  std::vector<int> coupled_dof_;  // per other joint: the dof of its mimic twin, -1 if none
 };
 
 }  // namespace duet::app

@@ -504,6 +504,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     oj["type"] = s.object.type;
     oj["torn"] = of.torn;
     oj["tear_time"] = of.torn ? json(of.tear_time) : json(nullptr);
+    oj["tear_tension"] = of.torn ? json(of.tear_tension) : json(nullptr);
     oj["dropped"] = of.dropped;
     oj["drop_time"] = of.dropped ? json(of.drop_time) : json(nullptr);
     oj["slack_cycles"] = object_slack_cycles;

@@ -29,5 +29,6 @@ if(DUET_BUILD_BENCHMARKS)
   endif()
 endif()
 
-# scenario regression tests and command-line tests are added by tests/cli.cmake
-include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake OPTIONAL)
+# scenario regression tests and command-line tests (tests/cli.cmake), E2 force variants (tests/e2.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/e2.cmake)
