@@ -512,9 +512,11 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     if (object_force.count()) {
       oj["force"]["measured"] = {{"median", object_force.quantile(0.5)}, {"min", object_force_min}, {"max", object_force_max}};
       const double fc = spring_commanded.head<3>().norm();
+      const double e_min = fc > 0 ? object_force_min / fc - 1.0 : 0.0;
+      const double e_max = fc > 0 ? object_force_max / fc - 1.0 : 0.0;
       oj["force"]["relative_error"] = {{"median", fc > 0 ? object_force.quantile(0.5) / fc - 1.0 : 0.0},
-                                       {"min", fc > 0 ? object_force_min / fc - 1.0 : 0.0},
-                                       {"max", fc > 0 ? object_force_max / fc - 1.0 : 0.0}};
+                                       {"min", e_min}, {"max", e_max},
+                                       {"max_abs", std::max(std::abs(e_min), std::abs(e_max))}};
     }
   }
   if (renderer) {

@@ -17,7 +17,7 @@ object:
   type: strip
   stiffness: 300        # N/m, k_object
   damping: 1            # N·s/m
-  tear_force: 12        # N
+  tear_force: 9.5       # N (constrained peaks at 8.3 N for f = 8 N)
   slack_force: 1        # N
 ik:
   mode: constrained

@@ -13,7 +13,7 @@ object:
   type: strip
   stiffness: 300        # N/m, k_object
   damping: 1            # N·s/m
-  tear_force: 12        # N
+  tear_force: 9.5       # N (constrained peaks at 8.3 N for f = 8 N)
   slack_force: 1        # N
 ik:
   mode: task
@@ -58,5 +58,6 @@ phases:
     primary: {type: hold, at: phase_start}
 expect:
   - qp.held_cycles == 0
-  # the claim: the tension is not held within ±25 % of f (measured: +42 % at 5 N, +81 % at 3 N)
-  - object.force.relative_error.max > 0.25
+  # the claim: the tension is not held within ±25 % of f: it overshoots (+42 % at 5 N, +81 % at
+  # 3 N) or the strip tears (8 N) and the tension drops to zero
+  - object.force.relative_error.max_abs > 0.25

@@ -4,3 +4,4 @@
 duet_scenario_variant(e2_tension_constrained_3N e2_tension_constrained.yaml "ik.spring.force=[0, 0, 3, 0, 0, 0]")
 duet_scenario_variant(e2_tension_constrained_8N e2_tension_constrained.yaml "ik.spring.force=[0, 0, 8, 0, 0, 0]")
 duet_scenario_variant(e2_tension_task_3N e2_tension_task.yaml "ik.spring.force=[0, 0, 3, 0, 0, 0]")
+duet_scenario_variant(e2_tension_task_8N e2_tension_task.yaml "ik.spring.force=[0, 0, 8, 0, 0, 0]")
