@@ -28,7 +28,8 @@ struct Commands {
 
 void add_qp_commands(Commands& c);     // duet qp solve; duet bench qp
 void add_model_commands(Commands& c);  // duet model check; duet bench rbd
-void add_run_commands(Commands& c);    // duet run; duet validate
+void add_run_commands(Commands& c);    // duet run; duet render; duet validate
+void add_bench_e1_commands(Commands& c);  // duet bench e1
 void add_render_commands(Commands& c);  // duet bench render
 void add_cycle_commands(Commands& c);   // duet bench cycle
 

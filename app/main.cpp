@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   int exit_code = kExitOk;
   Commands commands{root, bench, exit_code};
   add_run_commands(commands);
+  add_bench_e1_commands(commands);
   add_qp_commands(commands);
   add_model_commands(commands);
   add_render_commands(commands);

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -31,7 +32,8 @@ class VideoRun : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     unsetenv("DISPLAY");
-    root_ = fs::temp_directory_path() / "duet_video_run_test";
+    // one folder per process: CTest runs each test of this suite in its own process, in parallel
+    root_ = fs::temp_directory_path() / ("duet_video_run_test_" + std::to_string(::getpid()));
     fs::remove_all(root_);
     for (const char* name : {"a", "b"}) {
       const std::string cmd = std::string(DUET_BINARY) + " run " + DUET_SOURCE_DIR +
@@ -40,6 +42,7 @@ class VideoRun : public ::testing::Test {
       status_ = std::max(status_, run(cmd));
     }
   }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
   static inline fs::path root_;
   static inline int status_ = 0;
 };
