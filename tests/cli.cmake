@@ -40,3 +40,9 @@ duet_scenario_variant(e1_task_005hz e1_tracking_task.yaml trajectory.frequency=0
 add_test(NAME cli.no_subcommand_is_bad_usage COMMAND duet)
 set_tests_properties(cli.no_subcommand_is_bad_usage PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli.validate_shipped_scenarios COMMAND duet validate ${DUET_SCENARIOS})
+
+# install/export: `cmake --install` then a separate project that finds duet with find_package
+add_test(NAME install.find_package
+  COMMAND ${CMAKE_COMMAND} -E env bash -c
+    "set -e; p=${CMAKE_BINARY_DIR}/install-test; rm -rf $p; ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix $p/prefix >/dev/null; ${CMAKE_COMMAND} -S ${CMAKE_SOURCE_DIR}/tests/consumer -B $p/build -DCMAKE_PREFIX_PATH=$p/prefix >/dev/null; ${CMAKE_COMMAND} --build $p/build >/dev/null; $p/build/consumer")
+set_tests_properties(install.find_package PROPERTIES LABELS "slow" TIMEOUT 600)
