@@ -13,6 +13,7 @@
 #include <string>
 
 #include "duet/sim/mujoco_errors.hpp"
+#include "duet/sim/plant.hpp"
 #include "duet/sim/render.hpp"
 
 namespace duet::sim::test {
@@ -38,14 +39,9 @@ inline constexpr const char* kSceneXml = R"(
 </mujoco>
 )";
 
-struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-struct DataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
-using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
-using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+// the plant's RAII handles
+using sim::DataPtr;
+using sim::ModelPtr;
 
 inline ModelPtr load_model_from_string(const char* xml) {
   install_mujoco_handlers();
