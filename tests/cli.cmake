@@ -46,3 +46,13 @@ add_test(NAME install.find_package
   COMMAND ${CMAKE_COMMAND} -E env bash -c
     "set -e; p=${CMAKE_BINARY_DIR}/install-test; rm -rf $p; ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix $p/prefix >/dev/null; ${CMAKE_COMMAND} -S ${CMAKE_SOURCE_DIR}/tests/consumer -B $p/build -DCMAKE_PREFIX_PATH=$p/prefix >/dev/null; ${CMAKE_COMMAND} --build $p/build >/dev/null; $p/build/consumer")
 set_tests_properties(install.find_package PROPERTIES LABELS "slow" TIMEOUT 600)
+
+# interruption: SIGINT / SIGTERM finalise the log, the summary and the video
+foreach(sig_code IN ITEMS "INT;130" "TERM;143")
+  list(GET sig_code 0 sig)
+  list(GET sig_code 1 code)
+  add_test(NAME cli.interrupt_${sig}
+    COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/interrupt.sh $<TARGET_FILE:duet> ${CMAKE_SOURCE_DIR}/scenarios/e1_tracking_constrained.yaml
+            ${DUET_SCENARIO_RUNS}/interrupt_${sig} ${sig} ${code})
+  set_tests_properties(cli.interrupt_${sig} PROPERTIES LABELS "slow" TIMEOUT 300)
+endforeach()
