@@ -238,7 +238,8 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   const Vector6d tol = ik.settings().delta_d;
   Vector6d max_err_ref = Vector6d::Zero(), max_err_plant = Vector6d::Zero();
   std::int64_t outside_ref = 0, outside_plant = 0, relaxed = 0, held = 0, cycles = 0;
-  double sq_track = 0.0, max_q_violation_ref = 0.0, max_q_violation_plant = 0.0, max_tn_violation = 0.0;
+  double sq_track = 0.0, max_q_violation_ref = 0.0, max_q_violation_plant = 0.0;
+  std::int64_t saturated_cycles = 0;  // the stabilizer's torque hit the T-N curve
   int max_iterations = 0;
   LogHistogram solve_us, cycle_us, object_force;
   double object_force_min = std::numeric_limits<double>::infinity(), object_force_max = 0.0;
@@ -358,6 +359,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     robot.plant.read_q(robot.qp_set, q);
     robot.plant.read_qd(robot.qp_set, qd);
     stabilizer.compute(ik.q_ref(), ik.qd_ref(), ik.qdd_ref(), q, qd, tau);
+    saturated_cycles += stabilizer.saturated();
     if (!tau.allFinite()) {
       failure = "non-finite torque from the stabilizer at t = " + std::to_string(t) + " s";
       exit_code = kExitRuntimeFailure;
@@ -497,7 +499,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   sm["tracking"]["primary_rms_position"] = cycles ? std::sqrt(sq_track / static_cast<double>(cycles)) : 0.0;
   sm["joint_limits"]["max_violation_reference"] = std::max(0.0, max_q_violation_ref);
   sm["joint_limits"]["max_violation_plant"] = std::max(0.0, max_q_violation_plant);
-  (void)max_tn_violation;
+  sm["stabilizer"]["saturated_cycles"] = saturated_cycles;
   if (object) {
     const sim::ObjectFigures& of = object->figures();
     json& oj = sm["object"];
