@@ -13,38 +13,12 @@
 #include "duet/so3.hpp"
 #include "ik_test_util.hpp"
 
-// Counting allocator: the library is compiled without EIGEN_RUNTIME_NO_MALLOC, so Eigen's check sees
-// only this file's code; every heap allocation of the process (Eigen, std::vector, new) goes through
-// malloc/calloc/realloc/posix_memalign/aligned_alloc, counted here while g_counting is set.
-extern "C" void* __libc_malloc(size_t);
-extern "C" void* __libc_calloc(size_t, size_t);
-extern "C" void* __libc_realloc(void*, size_t);
-extern "C" void* __libc_memalign(size_t, size_t);
-namespace {
-bool g_counting = false;
-long g_allocations = 0;
-}  // namespace
-extern "C" void* malloc(size_t n) {
-  if (g_counting) ++g_allocations;
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(size_t n, size_t s) {
-  if (g_counting) ++g_allocations;
-  return __libc_calloc(n, s);
-}
-extern "C" void* realloc(void* p, size_t n) {
-  if (g_counting) ++g_allocations;
-  return __libc_realloc(p, n);
-}
-extern "C" int posix_memalign(void** p, size_t a, size_t n) {
-  if (g_counting) ++g_allocations;
-  *p = __libc_memalign(a, n);
-  return *p ? 0 : 12;  // ENOMEM
-}
-extern "C" void* aligned_alloc(size_t a, size_t n) {
-  if (g_counting) ++g_allocations;
-  return __libc_memalign(a, n);
-}
+// Counting allocator (tests/support/malloc_counter.hpp): the library is compiled without
+// EIGEN_RUNTIME_NO_MALLOC, so Eigen's check sees only this file's code; every heap allocation of
+// the process is counted while g_counting is set (not under the sanitizers).
+#include "malloc_counter.hpp"
+using duet::test::g_allocations;
+using duet::test::g_counting;
 
 namespace duet::ik {
 namespace {
@@ -95,7 +69,9 @@ TEST(Cycle, CycleDoesNotAllocate) {
     }
     Eigen::internal::set_is_malloc_allowed(true);
     g_counting = false;
-    EXPECT_EQ(g_allocations, 0);
+    if (DUET_COUNT_MALLOC) {
+      EXPECT_EQ(g_allocations.load(), 0);
+    }
   }
 }
 

@@ -10,32 +10,15 @@
 #include "duet/robot_model.hpp"
 #include "rbd_test_util.hpp"
 
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-extern "C" void* malloc(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(std::size_t n, std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-extern "C" void* realloc(void* p, std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
+#include "malloc_counter.hpp"
+using duet::test::g_allocations;
+using duet::test::g_counting;
 
 namespace duet {
 namespace {
 
 TEST(NoAllocation, ControlCycleCallsAllocateNothing) {
+  if (!DUET_COUNT_MALLOC) GTEST_SKIP() << "malloc is not counted under the sanitizers";
   const RobotModel m = test::tree_model();
   RobotData data(m);
   test::RandomState rs(31);
