@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -40,18 +41,11 @@ bool is_index(const std::string& s) {
 YamlReader YamlReader::from_file(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path, "", "no such file");
   if (std::filesystem::is_directory(path)) throw InputError(path, "", "is a folder, not a scenario file");
-  YamlReader r;
-  r.file_ = path;
-  try {
-    r.root_ = YAML::LoadFile(path);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1), "",
-                     "bad YAML: " + e.msg);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path, "", "cannot read the file");
-  }
-  if (!r.root_.IsMap()) throw InputError(path, "", "a scenario file must be a YAML map of keys");
-  return r;
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw InputError(path, "", "cannot read the file");
+  return from_string(text.str(), path);
 }
 
 YamlReader YamlReader::from_string(const std::string& text, const std::string& name) {
