@@ -160,6 +160,7 @@ ik::IKSettings ik_settings(const Scenario& s) {
   st.lookahead = s.lookahead;
   st.torque_speed = s.torque_speed;
   st.torque_include_h = s.torque_include_bias;
+  st.tn_headroom = s.torque_headroom;
   return st;
 }
 

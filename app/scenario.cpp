@@ -275,9 +275,10 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
       s.spring_stiffness = r.vector<6>(sp, "ik.spring", "stiffness", s.spring_stiffness, 1e-6, 1e9);
     }
     if (const YAML::Node tn = ik["torque_speed"]) {
-      r.check_map(tn, "ik.torque_speed", {"enabled", "include_bias"});
+      r.check_map(tn, "ik.torque_speed", {"enabled", "include_bias", "headroom"});
       s.torque_speed = r.boolean(tn, "ik.torque_speed", "enabled", s.torque_speed);
       s.torque_include_bias = r.boolean(tn, "ik.torque_speed", "include_bias", s.torque_include_bias);
+      s.torque_headroom = r.number(tn, "ik.torque_speed", "headroom", s.torque_headroom, 0.0, 0.9);
     }
     s.lookahead = r.boolean(ik, "ik", "lookahead", s.lookahead);
     s.drift = r.choice(ik, "ik", "drift", s.drift, {"analytic", "numerical"});
@@ -396,7 +397,8 @@ std::string Scenario::resolved_yaml() const {
   emit_vec(out, spring_stiffness);
   out << YAML::EndMap;
   out << YAML::Key << "torque_speed" << YAML::Value << YAML::BeginMap << YAML::Key << "enabled" << YAML::Value
-      << torque_speed << YAML::Key << "include_bias" << YAML::Value << torque_include_bias << YAML::EndMap;
+      << torque_speed << YAML::Key << "include_bias" << YAML::Value << torque_include_bias << YAML::Key << "headroom"
+      << YAML::Value << torque_headroom << YAML::EndMap;
   out << YAML::Key << "lookahead" << YAML::Value << lookahead;
   out << YAML::Key << "drift" << YAML::Value << drift;
   out << YAML::Key << "exact_orientation_map" << YAML::Value << exact_orientation_map;

@@ -98,6 +98,7 @@ struct Scenario {
   Vector6d spring_stiffness = Vector6d::Constant(1000.0);
   bool torque_speed = true;
   bool torque_include_bias = true;
+  double torque_headroom = 0.15;  // the QP plans on (1 − h)× the T-N curve; the stabilizer keeps h
   bool lookahead = true;
   std::string drift = "analytic";
   bool exact_orientation_map = true;

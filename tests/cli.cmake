@@ -29,11 +29,7 @@ duet_scenario_variant(e1_constrained_amplitude_045 e1_tracking_constrained.yaml
   trajectory.position_amplitude=0.45 duration=53)
 duet_scenario_variant(e1_constrained_soft_damper e1_tracking_constrained.yaml
   ik.damper.omega_n=10 ik.damper.xi=1.5 duration=53)
-# With this phase the reference recovers from the band's edge to the centre quickly at t ≈ 22.5 s
-# (the task PD, 15 mm in 0.2 s) and the plant lags it by 2.7 mm for 50 ms: the plant bound of this
-# variant is band + 3 mm / 0.5° (the reference claim is unchanged). Known, in docs/reproduction.md.
-duet_scenario_variant(e1_constrained_other_phase e1_tracking_constrained.yaml "trajectory.phase=[0.5, 0, 1.0]" duration=53
-  "expect.2=relative_error.plant.max_abs <= tolerance + [0.003, 0.003, 0.003, 0.5, 0.5, 0.5]")
+duet_scenario_variant(e1_constrained_other_phase e1_tracking_constrained.yaml "trajectory.phase=[0.5, 0, 1.0]" duration=53)
 duet_scenario_variant(e1_task_005hz e1_tracking_task.yaml trajectory.frequency=0.05 duration=23)
 
 # the command line itself

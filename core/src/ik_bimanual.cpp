@@ -31,6 +31,12 @@ Vector6d pose_error(const Isometry3d& X_des, const Isometry3d& X) {
   return e;
 }
 
+// (34)-(35) on the curve the QP plans with: the actuator's, shrunk by the headroom
+TorqueSpeedRows planning_curve(const RobotModel& model, const IKSettings& s) {
+  const double scale = 1.0 - s.tn_headroom;
+  return TorqueSpeedRows(scale * model.tau_max(), scale * model.qd_max(), VectorXd::Constant(model.nv(), s.tn_knee));
+}
+
 }  // namespace
 
 BimanualIK::BimanualIK(const RobotModel& model, const IKSettings& settings)
@@ -45,7 +51,7 @@ BimanualIK::BimanualIK(const RobotModel& model, const IKSettings& settings)
       kin_scratch_(model, frame_A_, frame_B_),
       q_scratch_(VectorXd::Zero(model.nv())),
       joint_limits_(model.q_low(), model.q_high()),
-      torque_speed_(model.tau_max(), model.qd_max(), VectorXd::Constant(model.nv(), settings.tn_knee)),
+      torque_speed_(planning_curve(model, settings)),
       bimanual_rows_(model.nv()),
       problem_(model.nv(), 6 + model.nv()),
       relaxed_(model.nv() + 6, 6 + model.nv()),
@@ -90,6 +96,7 @@ void BimanualIK::validate(const IKSettings& s) const {
   require(s.hold_damping >= 0.0, "hold_damping", "must be >= 0");
   require(s.qdd_max > 0.0, "qdd_max", "must be > 0");
   require(s.tn_knee >= 0.0 && s.tn_knee < 1.0, "tn_knee", "must be in [0, 1)");
+  require(s.tn_headroom >= 0.0 && s.tn_headroom < 1.0, "tn_headroom", "must be in [0, 1)");
   require(s.frame_primary == settings_.frame_primary && s.frame_secondary == settings_.frame_secondary, "frames",
           "the hand frames are fixed at construction");
 }
@@ -129,10 +136,9 @@ void BimanualIK::apply_settings() {
 
 void BimanualIK::set_settings(const IKSettings& settings) {
   validate(settings);
-  const bool knee_changed = settings.tn_knee != settings_.tn_knee;
+  const bool curve_changed = settings.tn_knee != settings_.tn_knee || settings.tn_headroom != settings_.tn_headroom;
   settings_ = settings;
-  if (knee_changed)
-    torque_speed_ = TorqueSpeedRows(model_.tau_max(), model_.qd_max(), VectorXd::Constant(n_, settings.tn_knee));
+  if (curve_changed) torque_speed_ = planning_curve(model_, settings);
   apply_settings();
   update_relative_pose();
 }

@@ -64,7 +64,8 @@ struct Stats {
   double band_excess_late = -1.0;      // the same for t ≥ 5 s (after the start transient)
   double position_excess_late = -1.0;  // position axes only, t ≥ 5 s
   double joint_limit_excess = -1.0;    // max of q_ref past its limits (rad)
-  double torque_excess = -1.0;         // max of τ = M q̈ + h past the T-N curve at q̇_ref (N·m)
+  double torque_excess = -1.0;         // max of τ = M q̈ + h past the QP's T-N curve at q̇_ref (N·m)
+  double torque_use = 0.0;             // max of τ over the actuator's own T-N limit on its side
   double plant_band_excess = -1.0;     // the measured relative pose past the band
   double tracking_error = 0.0;         // max |q − q_ref|
   double tracking_error_time = 0.0;    // when
@@ -90,7 +91,8 @@ Stats run_sine(const IKSettings& settings, const SineRun& run) {
   measured.set_R_star(ik.relative_target().linear());
   VectorXd q = ik.q_ref(), qd = ik.qd_ref(), tau(m.nv());
   const VectorXd c = VectorXd::Constant(m.nv(), settings.tn_knee);
-  VectorXd tau_low(m.nv()), tau_high(m.nv());
+  const double planning = 1.0 - settings.tn_headroom;  // the curve the QP plans on
+  VectorXd tau_low(m.nv()), tau_high(m.nv()), full_low(m.nv()), full_high(m.nv());
 
   Stats s;
   const int steps = static_cast<int>(run.duration / settings.dt);
@@ -109,8 +111,13 @@ Stats run_sine(const IKSettings& settings, const SineRun& run) {
 
     // T-N at the reference state the cycle started from: τ = M q̈ + h by RNEA
     rnea(m, check, q_ref, qd_ref, ik.qdd_ref());
-    torque_limits(m.tau_max(), m.qd_max(), c, qd_ref, tau_low, tau_high);
+    torque_limits(planning * m.tau_max(), planning * m.qd_max(), c, qd_ref, tau_low, tau_high);
     s.torque_excess = std::max({s.torque_excess, (check.tau - tau_high).maxCoeff(), (tau_low - check.tau).maxCoeff()});
+    torque_limits(m.tau_max(), m.qd_max(), c, qd_ref, full_low, full_high);
+    for (int i = 0; i < m.nv(); ++i) {
+      const double limit = check.tau[i] > 0.0 ? full_high[i] : full_low[i];
+      if (std::abs(limit) > 1e-6) s.torque_use = std::max(s.torque_use, check.tau[i] / limit);
+    }
     // joint limits and band at the new sample
     s.joint_limit_excess =
         std::max({s.joint_limit_excess, (ik.q_ref() - m.q_high()).maxCoeff(), (m.q_low() - ik.q_ref()).maxCoeff()});
@@ -215,6 +222,19 @@ TEST(ClosedLoop, SmallAngleMapAlsoKeepsBand) {
   IKSettings settings = constrained();
   settings.exact_orientation_map = false;
   const Stats s = run_sine(settings, {});
+  EXPECT_LE(s.band_excess, 0.0);
+  expect_hard_limits(s);
+}
+
+TEST(ClosedLoop, TorqueHeadroomKeepsTheReferenceOnTheShrunkCurve) {
+  // the paper's curve is used up to ~its limit by this sine; with a headroom h the QP plans on the
+  // curve shrunk to (1 − h): every τ = M q̈ + h of the reference stays within (1 − h) of the limit
+  const Stats plain = run_sine(constrained(), {});
+  IKSettings settings = constrained();
+  settings.tn_headroom = 0.3;
+  const Stats s = run_sine(settings, {});
+  EXPECT_GT(plain.torque_use, 0.75);
+  EXPECT_LE(s.torque_use, 0.7 + 1e-9);
   EXPECT_LE(s.band_excess, 0.0);
   expect_hard_limits(s);
 }

@@ -86,6 +86,9 @@ struct IKSettings {
   bool torque_speed = true;
   bool torque_include_h = true;  // false: the paper's literal I q̈
   double tn_knee = 0.5;          // c of the T-N curve, every joint
+  // the QP plans on the T-N curve shrunk to (1 − h) τ_max, (1 − h) q̇_max; the stabilizer's feedback
+  // keeps the rest (docs/controller.md, "Torque headroom"); 0 = the paper's curve
+  double tn_headroom = 0.0;
 
   // infeasibility
   double slack_weight = 1e6;   // ρ: [NUMERIC] large against W1 ~ 1, small enough for the Cholesky
