@@ -13,7 +13,7 @@ void add_run_commands(Commands& c) {
   struct Args {
     std::string scenario, out;
     std::vector<std::string> sets;
-    bool quiet = false;
+    bool quiet = false, no_timing = false;
     std::vector<std::string> files;
     RenderSettings render;
     std::vector<double> at;
@@ -26,6 +26,9 @@ void add_run_commands(Commands& c) {
   run->add_option("--set", args->sets, "Override a scenario key: KEY=VALUE (VALUE read as YAML); repeatable")
       ->allow_extra_args(false);
   run->add_flag("--quiet", args->quiet, "No progress line");
+  run->add_flag("--no-timing", args->no_timing,
+                "Leave the wall-clock columns (qp_solve_us, cycle_us) out of log.csv: the same scenario, seed and "
+                "build then give the same log byte for byte");
   const auto add_view_options = [&](CLI::App* cmd) {
     cmd->add_option("--camera", args->render.camera, "Camera of the MJCF (front, side, head_rgb, ...)")
         ->capture_default_str();
@@ -45,6 +48,7 @@ void add_run_commands(Commands& c) {
     RunOptions opt;
     opt.out_dir = args->out;
     opt.quiet = args->quiet;
+    opt.timing = !args->no_timing;
     opt.render = args->render;
     const RunResult r = run_scenario(s, opt);
     const auto& sm = r.summary;

@@ -1,5 +1,6 @@
 #include "run.hpp"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 
 #include "commands.hpp"
 #include "csv_log.hpp"
+#include "faults.hpp"
 #include "duet/error.hpp"
 #include "duet/ik/bimanual_ik.hpp"
 #include "duet/ik/stabilizer.hpp"
@@ -34,6 +36,13 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 constexpr double kRad2Deg = 180.0 / M_PI;
+
+// the controller's reaction to this cycle's faults (log column `reaction`)
+enum class Reaction : int {
+  none = 0,
+  hold_last = 1,  // a lost sensor packet: the last reading is used
+  safe_hold = 2,  // a non-finite reading: the IK holds (damping) on the last finite reading
+};
 
 volatile std::sig_atomic_t g_signal = 0;
 extern "C" void on_signal(int sig) { g_signal = sig; }
@@ -190,7 +199,10 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   };
   add6("des_r"), add6("des_l"), add6("ref_r"), add6("ref_l"), add6("meas_r"), add6("meas_l");
   add6("err_ref"), add6("err_plant"), add6("margin_ref"), add6("margin_plant");
-  for (const char* c : {"qp_status", "outcome", "qp_iterations", "qp_active", "qp_solve_us", "cycle_us"}) cols.push_back(c);
+  for (const char* c : {"qp_status", "outcome", "qp_iterations", "qp_active"}) cols.push_back(c);
+  if (opt.timing)
+    for (const char* c : {"qp_solve_us", "cycle_us"}) cols.push_back(c);
+  for (const char* c : {"fault", "reaction"}) cols.push_back(c);
   for (const std::string& j : robot.qp_joints) cols.push_back("tau_" + j);
   if (object)
     for (const char* c : {"obj_force", "obj_grasped", "obj_slack", "obj_torn", "obj_dropped"}) cols.push_back(c);
@@ -249,7 +261,18 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   std::string failure;
   int exit_code = kExitOk;
 
-  VectorXd q(n), qd(n), tau(n), tau_all(robot.plant.actuated().size()), q_other, qd_other;
+  VectorXd q(n), qd(n), tau(n), q_true(n), qd_true(n), q_good(n), qd_good(n);
+
+  // ---- faults (docs/faults.md): the sensor path, weaker actuators, pushes; counters
+  const FaultSpec& fs_ = s.faults;
+  SensorChannel sensors(fs_, robot.qp_joints, s.seed, s.dt);
+  ActuatorFaults actuators(fs_, robot.qp_joints, robot.model.tau_max(), robot.model.qd_max(), ik.settings().tn_knee);
+  PushFaults pushes(fs_, robot.plant);
+  PushMonitor push_monitor(fs_);
+  std::int64_t dropped_packets = 0, nonfinite_readings = 0, safe_hold_cycles = 0, skipped_cycles = 0;
+  std::int64_t weak_clamped_cycles = 0, push_cycles = 0;
+  robot.plant.read_q(robot.qp_set, q_good);  // the last finite reading: at power-on, the start state
+  robot.plant.read_qd(robot.qp_set, qd_good);
   ik::HandTargets targets;
   std::unique_ptr<PoseGenerator> gen_primary, gen_secondary;
   std::size_t phase_index = 0;
@@ -352,22 +375,49 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     }
     X_des_A = sa.X;
 
-    // IK, Fig. 3(b)
-    const ik::CycleReport& rep = ik.step(targets);
-    X_des_B = ik.settings().bimanual ? ik.X_des_secondary_used() : targets.X_des_secondary;
+    // a skipped cycle: no controller at all, the plant keeps the last torque (zero-order hold)
+    bool skipped = false;
+    for (const SkippedCycles& w : fs_.skips) skipped = skipped || in_window(w.start, w.cycles, k, s.dt);
+    unsigned fault = skipped ? kFaultSkipped : 0u;
+    Reaction reaction = Reaction::none;
+    if (!skipped) {
+      // the joint sensors, through their faults; a non-finite reading is never used
+      robot.plant.read_q(robot.qp_set, q_true);
+      robot.plant.read_qd(robot.qp_set, qd_true);
+      fault |= sensors.read(k, q_true, qd_true, q, qd);
+      const bool blind = (fault & kFaultNonFinite) != 0;
+      if (blind) {
+        q = q_good, qd = qd_good;
+        reaction = Reaction::safe_hold;
+      } else {
+        q_good = q, qd_good = qd;
+        if (fault & kFaultDropped) reaction = Reaction::hold_last;
+      }
+      dropped_packets += (fault & kFaultDropped) != 0;
+      nonfinite_readings += blind;
+      safe_hold_cycles += blind;
 
-    // stabilizer, Fig. 3(c), on the measured state; other joints hold
-    robot.plant.read_q(robot.qp_set, q);
-    robot.plant.read_qd(robot.qp_set, qd);
-    stabilizer.compute(ik.q_ref(), ik.qd_ref(), ik.qdd_ref(), q, qd, tau);
-    saturated_cycles += stabilizer.saturated();
-    if (!tau.allFinite()) {
-      failure = "non-finite torque from the stabilizer at t = " + std::to_string(t) + " s";
-      exit_code = kExitRuntimeFailure;
-      break;
+      // IK, Fig. 3(b): while blind the reference holds (damping) instead of moving on
+      blind ? ik.hold() : ik.step(targets);
+      X_des_B = ik.settings().bimanual ? ik.X_des_secondary_used() : targets.X_des_secondary;
+
+      // stabilizer, Fig. 3(c), on the reading; a weaker actuator delivers less; other joints hold
+      stabilizer.compute(ik.q_ref(), ik.qd_ref(), ik.qdd_ref(), q, qd, tau);
+      saturated_cycles += stabilizer.saturated();
+      if (actuators.apply(qd_true, tau)) fault |= kFaultWeakClamp;
+      weak_clamped_cycles += (fault & kFaultWeakClamp) != 0;
+      if (!tau.allFinite()) {  // the stabilizer maps NaN to 0: this is a bug, not a fault
+        failure = "non-finite torque from the stabilizer at t = " + std::to_string(t) + " s";
+        exit_code = kExitRuntimeFailure;
+        break;
+      }
+      robot.hold_other_joints();
+      robot.plant.set_torques(robot.qp_set, tau);
     }
-    robot.hold_other_joints();
-    robot.plant.set_torques(robot.qp_set, tau);
+    skipped_cycles += skipped;
+    const ik::CycleReport& rep = ik.report();
+    if (pushes.apply(robot.plant, t)) fault |= kFaultPush;
+    push_cycles += (fault & kFaultPush) != 0;
     const sim::StepStatus st = robot.plant.step(s.substeps);
     if (!st.ok()) {
       failure = sim::describe(st);
@@ -405,17 +455,21 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
       outside_ref += margin_ref.minCoeff() < 0.0;
       outside_plant += margin_plant.minCoeff() < 0.0;
     }
-    relaxed += rep.outcome == ik::CycleOutcome::Relaxed;
-    held += rep.outcome == ik::CycleOutcome::Held;
-    max_iterations = std::max(max_iterations, rep.iterations);
-    solve_us.add(rep.solve_time_us);
-    cycle_us.add(rep.cycle_time_us);
+    if (reaction != Reaction::safe_hold && !skipped) {  // cycles the IK really solved
+      relaxed += rep.outcome == ik::CycleOutcome::Relaxed;
+      held += rep.outcome == ik::CycleOutcome::Held;
+      max_iterations = std::max(max_iterations, rep.iterations);
+      solve_us.add(rep.solve_time_us);
+      cycle_us.add(rep.cycle_time_us);
+    }
     sq_track += (X_A.translation() - sa.X.translation()).squaredNorm();
-    robot.plant.read_q(robot.qp_set, q);
+    robot.plant.read_q(robot.qp_set, q_true);
     const VectorXd& ql = robot.model.q_low();
     const VectorXd& qh = robot.model.q_high();
     max_q_violation_ref = std::max({max_q_violation_ref, (ql - ik.q_ref()).maxCoeff(), (ik.q_ref() - qh).maxCoeff()});
-    max_q_violation_plant = std::max({max_q_violation_plant, (ql - q).maxCoeff(), (q - qh).maxCoeff()});
+    max_q_violation_plant = std::max({max_q_violation_plant, (ql - q_true).maxCoeff(), (q_true - qh).maxCoeff()});
+    push_monitor.sample(t + s.dt, (X_A.translation() - ik.X_ref_primary().translation()).norm(),
+                        (X_B.translation() - ik.X_ref_secondary().translation()).norm());
     ++cycles;
 
     render_due(t + s.dt, err_ref);
@@ -433,8 +487,12 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
       log.value(static_cast<int>(rep.outcome));
       log.value(rep.iterations);
       log.value(rep.active_rows + rep.active_bounds);
-      log.value(rep.solve_time_us);
-      log.value(rep.cycle_time_us);
+      if (opt.timing) {
+        log.value(rep.solve_time_us);
+        log.value(rep.cycle_time_us);
+      }
+      log.value(static_cast<int>(fault));
+      log.value(static_cast<int>(reaction));
       log.values(tau);
       if (object) {
         const sim::ObjectFigures& of = object->figures();
@@ -501,6 +559,34 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   sm["joint_limits"]["max_violation_reference"] = std::max(0.0, max_q_violation_ref);
   sm["joint_limits"]["max_violation_plant"] = std::max(0.0, max_q_violation_plant);
   sm["stabilizer"]["saturated_cycles"] = saturated_cycles;
+  if (fs_.any()) {
+    json& fj = sm["faults"];
+    fj["latency_cycles"] = fs_.latency;
+    fj["dropped_packets"] = dropped_packets;
+    fj["nonfinite_readings"] = nonfinite_readings;
+    fj["safe_hold_cycles"] = safe_hold_cycles;
+    fj["skipped_cycles"] = skipped_cycles;
+    fj["weak_actuator_clamped_cycles"] = weak_clamped_cycles;
+    fj["push_cycles"] = push_cycles;
+    json pj = json::array();
+    for (std::size_t i = 0; i < fs_.pushes.size(); ++i) {
+      const Push& u = fs_.pushes[i];
+      const PushMonitor::Figures& f = push_monitor.figures()[i];
+      pj.push_back({{"hand", u.hand == sim::Hand::right ? "right" : "left"},
+                    {"force", u.force.norm()},
+                    {"start", u.start},
+                    {"duration", u.duration},
+                    {"baseline_error", f.baseline},
+                    {"excursion", f.excursion},
+                    {"excursion_time", f.excursion_time},
+                    {"recovered", f.recovery_time.has_value()},
+                    {"recovery_time", f.recovery_time ? json(*f.recovery_time) : json(nullptr)}});
+    }
+    fj["pushes"] = pj;
+  }
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  sm["resources"]["peak_rss_mb"] = static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: kB
   if (object) {
     const sim::ObjectFigures& of = object->figures();
     json& oj = sm["object"];

@@ -38,6 +38,8 @@ struct RenderSettings {
 struct RunOptions {
   std::string out_dir;     // empty: runs/<name>-<YYYYmmdd-HHMMSS>
   bool quiet = false;      // no progress line
+  bool timing = true;      // wall-clock columns qp_solve_us, cycle_us in log.csv (off: the log is a
+                           // function of scenario, seed and build alone, byte for byte)
   RenderSettings render;
 };
 

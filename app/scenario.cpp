@@ -2,6 +2,7 @@
 
 #include "object_spec.hpp"
 #include "paths.hpp"
+#include "robot_setup.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -210,7 +211,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   const std::filesystem::path base_dir = std::filesystem::absolute(path).parent_path();
 
   r.check_map(root, "", {"name", "description", "seed", "duration", "model", "control", "ik", "stabilizer",
-                         "trajectory", "phases", "object", "log", "expect"});
+                         "trajectory", "phases", "object", "faults", "log", "expect"});
   Scenario s;
   s.file = path;
   s.name = r.string(root, "", "name", std::filesystem::path(path).stem().string());
@@ -340,6 +341,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   s.phases.back().duration = s.duration - s.phases.back().start;
 
   if (const YAML::Node o = root["object"]) s.object = read_object_spec(r, o, "object");
+  if (const YAML::Node f = root["faults"]) s.faults = read_faults(r, f, qp_joint_names(), s.duration);
 
   if (const YAML::Node l = root["log"]) {
     r.check_map(l, "log", {"every"});
@@ -432,6 +434,10 @@ std::string Scenario::resolved_yaml() const {
   if (object.type != "none") {
     out << YAML::Key << "object" << YAML::Value;
     emit_object_spec(out, object);
+  }
+  if (faults.any()) {
+    out << YAML::Key << "faults" << YAML::Value;
+    faults.emit(out);
   }
   out << YAML::Key << "log" << YAML::Value << YAML::BeginMap << YAML::Key << "every" << YAML::Value << log_every
       << YAML::EndMap;

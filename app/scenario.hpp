@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "duet/sim/scene_object.hpp"
+#include "faults.hpp"
 #include "duet/types.hpp"
 #include "yaml_reader.hpp"
 
@@ -109,6 +110,7 @@ struct Scenario {
   GeneratorSpec trajectory;
   std::vector<PhaseSpec> phases;
   sim::ObjectParams object;  // E2; type "none" by default
+  FaultSpec faults;          // docs/faults.md; none by default
 
   // log
   int log_every = 1;

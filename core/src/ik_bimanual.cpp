@@ -344,13 +344,36 @@ const CycleReport& BimanualIK::step(const HandTargets& desired) {
     relaxed_solver_.reset();
   }
 
-  // integrate: q_ref += q̇_ref,old Δt + ½q̈Δt²; q̇_ref += q̈Δt
+  integrate();
+  r.cycle_time_us = micros(Clock::now() - t_start);
+  return r;
+}
+
+const CycleReport& BimanualIK::hold() {
+  const auto t_start = Clock::now();
+  CycleReport& r = report_;
+  r.d = d_;
+  r.d_low = d_low();
+  r.d_high = d_high();
+  r.margin = margin();
+  r.status = qp::Status::Invalid;
+  r.relaxed_status = qp::Status::Invalid;
+  r.outcome = CycleOutcome::Held;
+  r.iterations = r.active_rows = r.active_bounds = r.lookahead_conflicts = 0;
+  r.max_slack = 0.0;
+  r.solve_time_us = 0.0;
+  qdd_ref_ = -settings_.hold_damping * qd_ref_;  // the solver's working set is kept for the next cycle
+  integrate();
+  r.cycle_time_us = micros(Clock::now() - t_start);
+  return r;
+}
+
+void BimanualIK::integrate() {
+  // q_ref += q̇_ref,old Δt + ½q̈Δt²; q̇_ref += q̈Δt
   const double dt = settings_.dt;
   q_ref_ += dt * qd_ref_ + (0.5 * dt * dt) * qdd_ref_;
   qd_ref_ += dt * qdd_ref_;
   update_relative_pose();
-  r.cycle_time_us = micros(Clock::now() - t_start);
-  return r;
 }
 
 }  // namespace duet::ik

@@ -147,6 +147,9 @@ class BimanualIK {
 
   // One control cycle. Never throws; allocates nothing.
   const CycleReport& step(const HandTargets& desired);
+  // One cycle without a solve, e.g. while the sensors are blind: the reference decelerates,
+  // q̈_ref = −hold_damping · q̇_ref (outcome Held). Never throws; allocates nothing.
+  const CycleReport& hold();
   const CycleReport& report() const { return report_; }
 
   const VectorXd& q_ref() const { return q_ref_; }
@@ -171,6 +174,7 @@ class BimanualIK {
   void validate(const IKSettings& s) const;
   void apply_settings();
   void update_relative_pose();  // FK of the reference → kin_, d_, X_ref_*
+  void integrate();             // one step of q̈_ref: q_ref, q̇_ref, then update_relative_pose()
   void build_objective(const HandTargets& desired);
   void build_constraints();
   bool finite_qdd() const;
