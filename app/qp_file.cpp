@@ -14,6 +14,7 @@ namespace {
 
 using nlohmann::json;
 constexpr double kInfinityThreshold = 1e20;  // |v| ≥ 1e20 means unbounded (the MPS/QPS convention)
+constexpr int kMaxSize = 10000;              // variables or rows: a dense H of 10000² is 800 MB
 
 // "path:line" of the first line that mentions "key" (the single-object file case), or `where`
 std::string locate(const std::string& text, const std::string& where, const std::string& key) {
@@ -23,20 +24,32 @@ std::string locate(const std::string& text, const std::string& where, const std:
   return where + ":" + std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
 }
 
+// "[i]" or "[i][k]": the element named in a message
+std::string element(std::size_t i) {
+  std::string s = "[";
+  s += std::to_string(i);
+  s += ']';
+  return s;
+}
+
 struct Reader {
   const std::string& text;
   const std::string& where;
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
     throw InputError(locate(text, where, key), key, what);
   }
-  double number(const json& v, const std::string& key) const {
-    if (!v.is_number()) fail(key, "expected a number, got " + std::string(v.type_name()));
-    return v.get<double>();
+  // `at` names the element in the message, e.g. "[2]" or "[1][0]"
+  double number(const json& v, const std::string& key, const std::string& at = "") const {
+    if (!v.is_number()) fail(key, key + at + ": expected a number, got " + std::string(v.type_name()));
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) fail(key, key + at + ": the number is not finite");
+    return x;
   }
   // a bound: null or |v| ≥ 1e20 is unbounded on that side
-  double bound(const json& v, const std::string& key, double infinity) const {
+  double bound(const json& v, const std::string& key, double infinity, const std::string& at) const {
     if (v.is_null()) return infinity;
-    const double b = number(v, key);
+    if (!v.is_number()) fail(key, key + at + ": expected a number or null (no bound), got " + std::string(v.type_name()));
+    const double b = number(v, key, at);
     if (std::abs(b) >= kInfinityThreshold) return b > 0 ? qp::kInf : -qp::kInf;
     return b;
   }
@@ -47,7 +60,7 @@ struct Reader {
       fail(key, "expected " + std::to_string(size) + " values, got " + std::to_string(v.size()));
     VectorXd out(static_cast<Eigen::Index>(v.size()));
     for (std::size_t i = 0; i < v.size(); ++i)
-      out[static_cast<Eigen::Index>(i)] = is_bound ? bound(v[i], key, infinity) : number(v[i], key);
+      out[static_cast<Eigen::Index>(i)] = is_bound ? bound(v[i], key, infinity, element(i)) : number(v[i], key, element(i));
     return out;
   }
   MatrixXd matrix(const json& j, const std::string& key, int rows, int cols) const {
@@ -60,7 +73,9 @@ struct Reader {
       const json& row = v[i];
       if (!row.is_array() || static_cast<int>(row.size()) != cols)
         fail(key, "row " + std::to_string(i) + ": expected a list of " + std::to_string(cols) + " numbers");
-      for (int c = 0; c < cols; ++c) out(static_cast<Eigen::Index>(i), c) = number(row[static_cast<std::size_t>(c)], key);
+      for (int c = 0; c < cols; ++c)
+        out(static_cast<Eigen::Index>(i), c) =
+            number(row[static_cast<std::size_t>(c)], key, element(i) + element(static_cast<std::size_t>(c)));
     }
     return out;
   }
@@ -78,13 +93,21 @@ qp::Problem parse_qp_json(const std::string& text, const std::string& where) {
   try {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
-    // e.byte is 1-based; report line and column
+    // e.byte is 1-based; report line and column (a JSON-lines `where` already names the line)
     const std::size_t byte = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
     const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(byte), '\n');
-    const std::size_t line_start = text.rfind('\n', byte == 0 ? 0 : byte - 1);
+    const std::size_t line_start = byte == 0 ? std::string::npos : text.rfind('\n', byte - 1);
     const std::size_t column = line_start == std::string::npos ? byte + 1 : byte - line_start;
-    const std::string at = where.find(':') != std::string::npos ? where : where + ":" + std::to_string(line) + ":" + std::to_string(column);
-    throw InputError(at, "", std::string("not valid JSON: ") + e.what());
+    const std::string at = where.find(':') != std::string::npos ? where + ":" + std::to_string(column)
+                                                                 : where + ":" + std::to_string(line) + ":" + std::to_string(column);
+    // nlohmann's text repeats the place: keep what it found ("syntax error while parsing ...")
+    std::string what = e.what();
+    if (const std::size_t p = what.find(": syntax error"); p != std::string::npos) what = what.substr(p + 2);
+    throw InputError(at, "", "not valid JSON: " + what);
+  } catch (const json::exception& e) {  // e.g. out_of_range.406: a number too large for a double
+    std::string what = e.what();
+    if (const std::size_t p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+    throw InputError(where, "", "not a valid QP file: " + what + " (numbers must be finite doubles; null for no bound)");
   }
   const Reader r{text, where};
   if (!j.is_object()) r.fail("", "expected one JSON object with keys H, g, C, l, u, lb, ub");
@@ -108,9 +131,12 @@ qp::Problem parse_qp_json(const std::string& text, const std::string& where) {
     n = static_cast<int>(j["ub"].size());
   }
   if (n <= 0) r.fail("H", "cannot tell the number of variables: give H (or g)");
+  if (n > kMaxSize) r.fail("H", std::to_string(n) + " variables: the dense solver takes at most " + std::to_string(kMaxSize));
   int m = 0;
   if (j.contains("C")) {
     if (!j["C"].is_array()) r.fail("C", "expected a list of rows");
+    if (j["C"].size() > static_cast<std::size_t>(kMaxSize))
+      r.fail("C", std::to_string(j["C"].size()) + " rows: the dense solver takes at most " + std::to_string(kMaxSize));
     m = static_cast<int>(j["C"].size());
   }
   qp::Problem p(n, m);
@@ -118,7 +144,14 @@ qp::Problem parse_qp_json(const std::string& text, const std::string& where) {
   if (j.contains("H")) {
     p.H = r.matrix(j, "H", n, n);
     const double scale = std::max(1.0, p.H.cwiseAbs().maxCoeff());
-    if ((p.H - p.H.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale) r.fail("H", "H is not symmetric");
+    Eigen::Index i = 0, k = 0;
+    if ((p.H - p.H.transpose()).cwiseAbs().maxCoeff(&i, &k) > 1e-12 * scale) {
+      std::ostringstream what;
+      what.precision(17);
+      what << "H is not symmetric: H[" << i << "][" << k << "] = " << p.H(i, k) << " but H[" << k << "][" << i
+           << "] = " << p.H(k, i);
+      r.fail("H", what.str());
+    }
   } else {
     p.H.setZero();
   }

@@ -25,17 +25,24 @@ const std::vector<std::string>& qp_joint_names() {
 
 std::map<std::string, double> read_home_pose(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path, "", "no such file (home pose)");
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "not a file (home pose: a YAML map of joint name -> value)");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::ParserException& e) {
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1), "",
                      "bad YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, "", std::string("cannot read the home pose: ") + e.what());
   }
   if (!root.IsMap()) throw InputError(path, "", "expected a map of joint name -> value");
   std::map<std::string, double> home;
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    const YAML::Mark km = kv.first.Mark();
+    if (!kv.first.IsScalar())
+      throw InputError(path + ":" + std::to_string(km.line + 1) + ":" + std::to_string(km.column + 1), "",
+                       "a key must be a joint name, not a list or a map");
+    const std::string key = kv.first.Scalar();
     const YAML::Mark m = kv.second.Mark();
     const std::string where = path + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
     double x = 0;

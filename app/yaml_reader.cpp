@@ -32,8 +32,10 @@ std::vector<std::string> split_path(const std::string& key) {
   return parts;
 }
 
-bool is_index(const std::string& s) {
-  return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+// a path component that indexes a list of `size` elements: digits only, below size
+bool is_index(const std::string& s, std::size_t size) {
+  if (s.empty() || s.size() > 9 || s.find_first_not_of("0123456789") != std::string::npos) return false;
+  return std::stoul(s) < size;
 }
 
 }  // namespace
@@ -57,7 +59,14 @@ YamlReader YamlReader::from_string(const std::string& text, const std::string& n
     throw InputError(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1), "",
                      "bad YAML: " + e.msg);
   }
-  if (!r.root_.IsMap()) throw InputError(name, "", "a scenario file must be a YAML map of keys");
+  if (!r.root_.IsDefined() || r.root_.IsNull())
+    throw InputError(name, "", "the file is empty (a scenario file is a YAML map of keys)");
+  if (!r.root_.IsMap()) {
+    const YAML::Mark m = r.root_.Mark();
+    const std::string at = m.is_null() ? name : name + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+    throw InputError(at, "", std::string("a scenario file must be a YAML map of keys, this one is a ") +
+                                 (r.root_.IsSequence() ? "list" : "single value"));
+  }
   return r;
 }
 
@@ -83,11 +92,12 @@ void YamlReader::apply_override(const std::string& assignment) {
     YAML::Node cur = chain.back();
     YAML::Node next;
     if (cur.IsSequence()) {
-      if (!is_index(parts[i]) || std::stoul(parts[i]) >= cur.size())
+      if (!is_index(parts[i], cur.size()))
         throw InputError(where, key, "'" + parts[i] + "' is not an index of the list at this place");
       next = cur[std::stoul(parts[i])];
     } else {
-      if (!cur.IsMap() && !cur.IsNull()) throw InputError(where, key, "'" + parts[i] + "' is not a map");
+      if (!cur.IsMap() && !cur.IsNull())
+        throw InputError(where, key, "'" + parts[i - 1] + "' holds a value, not a map of keys");  // i > 0: the root is a map
       if (!cur[parts[i]]) cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
       next = cur[parts[i]];
     }
@@ -96,11 +106,12 @@ void YamlReader::apply_override(const std::string& assignment) {
   YAML::Node parent = chain.back();
   const std::string& last = parts.back();
   if (parent.IsSequence()) {
-    if (!is_index(last) || std::stoul(last) >= parent.size())
+    if (!is_index(last, parent.size()))
       throw InputError(where, key, "'" + last + "' is not an index of the list at this place");
     parent[std::stoul(last)] = value;
   } else {
-    if (!parent.IsMap() && !parent.IsNull()) throw InputError(where, key, "the parent is not a map");
+    if (!parent.IsMap() && !parent.IsNull())
+      throw InputError(where, key, "'" + key.substr(0, key.rfind('.')) + "' holds a value, not a map of keys");
     parent[last] = value;
   }
   overridden_[key] = where;
@@ -128,7 +139,8 @@ void YamlReader::check_map(const YAML::Node& node, const std::string& path,
   if (!node.IsMap()) fail(node, path, "expected a map of keys");
   std::set<std::string> seen;
   for (const auto& kv : node) {
-    const std::string k = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) fail(kv.first, path, "a key must be a plain name, not a list or a map");
+    const std::string k = kv.first.Scalar();
     const std::string full = join(path, k);
     bool ok = false;
     for (const char* a : allowed) ok = ok || k == a;

@@ -1,5 +1,6 @@
 #include "duet/pose_generator.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -140,26 +141,37 @@ std::vector<WristSample> read_wrist_csv(const std::string& path) {
       const auto first = cell.find_first_not_of(" \t");
       const auto last = cell.find_last_not_of(" \t");
       cell = first == std::string::npos ? "" : cell.substr(first, last - first + 1);
-      if (col >= 8) throw InputError(where, "", "expected 8 columns (t, px, py, pz, qw, qx, qy, qz), found more");
+      const std::string at = where + ":" + std::to_string(pos + 1 + (first == std::string::npos ? 0 : first));
+      if (col >= 8) {
+        const std::size_t cells = 1 + static_cast<std::size_t>(std::count(line.begin(), line.end(), ','));
+        throw InputError(at, "", "expected 8 columns (t, px, py, pz, qw, qx, qy, qz), found " + std::to_string(cells));
+      }
       double x = 0.0;
       const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), x);
       if (cell.empty() || ec != std::errc() || ptr != cell.data() + cell.size())
-        throw InputError(where, kColumns[col], "'" + cell + "' is not a number");
-      if (!std::isfinite(x)) throw InputError(where, kColumns[col], "value is not finite");
+        throw InputError(at, kColumns[col], (cell.empty() ? std::string("empty cell") : "'" + cell + "' is not a number") +
+                                                " (expected a finite number)");
+      if (!std::isfinite(x)) throw InputError(at, kColumns[col], "'" + cell + "' is not finite (expected a finite number)");
       v[col++] = x;
       if (end == std::string::npos) break;
       pos = end + 1;
     }
     if (col != 8)
       throw InputError(where, "", "expected 8 columns (t, px, py, pz, qw, qx, qy, qz), found " + std::to_string(col));
-    if (!out.empty() && !(v[0] > out.back().t))
-      throw InputError(where, "t", "time must increase strictly (previous " + std::to_string(out.back().t) + ")");
+    if (!out.empty() && !(v[0] > out.back().t)) {
+      std::ostringstream what;
+      what.precision(12);
+      what << "time must increase strictly: t = " << v[0] << " after t = " << out.back().t << " on the row before";
+      throw InputError(where + ":1", "t", what.str());
+    }
     Quaterniond q(v[4], v[5], v[6], v[7]);
-    if (q.norm() < 1e-9) throw InputError(where, "qw", "quaternion is zero");
+    if (!(q.norm() >= 1e-9)) throw InputError(where, "", "the quaternion (qw, qx, qy, qz) is zero (expected a unit quaternion)");
     q.normalize();
     out.push_back({v[0], Vector3d(v[1], v[2], v[3]), q});
   }
-  if (out.size() < 2) throw InputError(path, "", "a trajectory needs at least two rows");
+  if (out.size() < 2)
+    throw InputError(path, "", "a trajectory needs at least two rows of t, px, py, pz, qw, qx, qy, qz, found " +
+                                   std::to_string(out.size()));
   return out;
 }
 

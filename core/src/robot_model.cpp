@@ -29,8 +29,10 @@ class CollectMessages : public console_bridge::OutputHandler {
   CollectMessages& operator=(const CollectMessages&) = delete;
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages.push_back(text);
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors = true;
   }
   std::vector<std::string> messages;
+  bool errors = false;  // urdfdom reported an error, even if it returned a model
 };
 
 // A rigid transform as rotation + translation (X_AB: B in A).
@@ -102,20 +104,36 @@ RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector
                                  const std::map<std::string, double>& held) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(urdf_path, ec))
-    throw InputError(urdf_path, "", "URDF file not found");
+    throw InputError(urdf_path, "", std::filesystem::exists(urdf_path, ec) ? "not a file (expected a URDF file)"
+                                                                          : "URDF file not found");
   const std::string text = read_text(urdf_path);
 
   urdf::ModelInterfaceSharedPtr urdf;
   std::vector<std::string> messages;
+  bool errors = false;
   {
     CollectMessages collect;
     urdf = urdf::parseURDF(text);
     messages = collect.messages;
+    errors = collect.errors;
   }
-  if (!urdf) {
+  // urdfdom returns a model with a value it could not read set to 0 (an inertia of "nan"): refuse it
+  if (!urdf || errors) {
     std::string what = "malformed URDF";
     for (const std::string& m : messages) what += "; " + m;
     throw InputError(urdf_path, "", what + " (urdfdom)");
+  }
+
+  // ---- values urdfdom reads but does not check ----
+  for (const auto& [name, link] : urdf->links_) {
+    if (!link || !link->inertial) continue;
+    const urdf::Inertial& in = *link->inertial;
+    if (!std::isfinite(in.mass) || in.mass < 0.0)
+      throw InputError(urdf_path, name, "link mass " + std::to_string(in.mass) + " (expected a finite number >= 0, kg)");
+    for (double x : {in.ixx, in.ixy, in.ixz, in.iyy, in.iyz, in.izz})
+      if (!std::isfinite(x)) throw InputError(urdf_path, name, "link inertia is not finite");
+    if (in.ixx < 0.0 || in.iyy < 0.0 || in.izz < 0.0)
+      throw InputError(urdf_path, name, "link inertia: ixx, iyy, izz must be >= 0");
   }
 
   // ---- check the joint lists against the file ----
@@ -129,6 +147,10 @@ RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector
                        std::string("an active joint must be revolute, continuous or prismatic, this one is ") +
                            type_name(joint->type));
     if (!active_index.emplace(name, i).second) throw InputError(urdf_path, name, "active joint listed twice");
+    if (to_vector(joint->axis).norm() < 1e-9) throw InputError(urdf_path, name, "the joint's axis is zero");
+    if (joint->limits && joint->type != urdf::Joint::CONTINUOUS && !(joint->limits->lower <= joint->limits->upper))
+      throw InputError(urdf_path, name, "limit lower " + std::to_string(joint->limits->lower) + " > upper " +
+                                            std::to_string(joint->limits->upper));
   }
   for (const auto& [name, value] : held) {
     const urdf::JointConstSharedPtr joint = urdf->getJoint(name);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <utility>
@@ -33,6 +35,36 @@ const char* warning_text(int w) {
   }
 }
 
+// MuJoCo's load errors run over several lines and give the line in one of a few forms
+// ("Element 'option', line 2", "Line number=3", "line = 9, column = -1"). One line: the place as
+// path:line[:column], then the message with its line breaks as "; ".
+[[noreturn]] void throw_load_error(const std::string& path, const std::string& text) {
+  std::string where = path;
+  for (const char* tag : {"line = ", "Line number=", ", line "}) {
+    const std::size_t p = text.find(tag);
+    if (p == std::string::npos) continue;
+    const int line = std::atoi(text.c_str() + p + std::strlen(tag));
+    if (line > 0) {
+      where += ":" + std::to_string(line);
+      const std::size_t c = text.find("column = ", p);
+      if (c != std::string::npos && std::atoi(text.c_str() + c + 9) > 0)
+        where += ":" + std::to_string(std::atoi(text.c_str() + c + 9));
+    }
+    break;
+  }
+  std::string what;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(start, end - start);
+    while (!line.empty() && (line.back() == ' ' || line.back() == ':' || line.back() == '\r')) line.pop_back();
+    if (!line.empty()) what += (what.empty() ? "" : "; ") + line;
+    start = end + 1;
+  }
+  throw InputError(where, "", "MuJoCo cannot load the model: " + (what.empty() ? std::string("no reason given") : what));
+}
+
 }  // namespace
 
 std::string describe(const StepStatus& status) {
@@ -45,16 +77,17 @@ std::string describe(const StepStatus& status) {
 
 ModelPtr load_model(const std::string& path) {
   install_mujoco_handlers();
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "no such model file");
+  if (!std::filesystem::is_regular_file(path))
+    throw InputError(path, "", std::filesystem::exists(path) ? "not a file (expected an MJCF model file)" : "no such model file");
   char error[1024] = "";
   mjModel* m = nullptr;
   try {
     m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
   } catch (const RuntimeFailure& e) {  // mju_error during compilation
-    throw InputError(path, "", e.what());
+    throw_load_error(path, e.what());
   }
   // MuJoCo's parse errors carry a line number but not the file: prefix it
-  if (!m) throw InputError(path, "", error[0] ? error : "MuJoCo could not load the model");
+  if (!m) throw_load_error(path, error);
   take_mujoco_warnings();  // compiler warnings belong to loading, not to the first step
   return ModelPtr(m);
 }

@@ -1,0 +1,2 @@
+- torso_yaw: 0
+- torso_pitch: 0

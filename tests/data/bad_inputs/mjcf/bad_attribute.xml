@@ -1,0 +1,4 @@
+<mujoco model="bad_attribute">
+  <option timestep="fast"/>
+  <worldbody/>
+</mujoco>

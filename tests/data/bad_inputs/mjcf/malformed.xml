@@ -1,0 +1,5 @@
+<mujoco model="broken">
+  <worldbody>
+    <body name="base_link">
+  </worldbody>
+</mujoco>

@@ -1,0 +1,2 @@
+duration: 5
+ik: {mode: task

@@ -1,0 +1,3 @@
+duration: 5
+control:
+  dt: 0.5

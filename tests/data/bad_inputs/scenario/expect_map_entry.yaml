@@ -1,0 +1,3 @@
+duration: 5
+expect:
+  - {metric: qp.held_cycles, op: "==", value: 0}

@@ -1,0 +1,2 @@
+duration: 5
+expect: samples_outside_band.reference == 0

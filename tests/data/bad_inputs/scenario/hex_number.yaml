@@ -1,0 +1,1 @@
+duration: 0x10

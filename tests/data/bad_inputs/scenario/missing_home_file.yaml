@@ -1,0 +1,2 @@
+duration: 5
+model: {home: models/nope_home.yaml}

@@ -1,0 +1,2 @@
+duration: 1
+model: {mjcf: models/nope.xml}

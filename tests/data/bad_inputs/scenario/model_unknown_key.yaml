@@ -1,0 +1,2 @@
+duration: 5
+model: {mjcf: models/duet_scene.xml, sdf: models/duet.sdf}

@@ -1,0 +1,2 @@
+duration: 5
+object: {type: boxes, drop_distance: 0}

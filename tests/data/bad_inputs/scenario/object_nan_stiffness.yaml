@@ -1,0 +1,2 @@
+duration: 5
+object: {type: strip, stiffness: .NaN}

@@ -1,0 +1,3 @@
+duration: 5
+phases:
+  - {name: a, spring_force: [1, 2, 3]}

@@ -1,0 +1,3 @@
+duration: 5
+phases:
+  - {name: a, primary: circle}

@@ -1,0 +1,2 @@
+duration: 5
+trajectory: {type: replay}

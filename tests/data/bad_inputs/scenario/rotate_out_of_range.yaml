@@ -1,0 +1,3 @@
+duration: 5
+phases:
+  - {name: a, primary: {type: hold, at: {from: home, rotate_deg: [0, 0, 270]}}}

@@ -1,0 +1,3 @@
+duration: 5
+control:
+  substeps: 1.5

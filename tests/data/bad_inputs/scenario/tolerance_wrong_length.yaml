@@ -1,0 +1,4 @@
+duration: 5
+ik:
+  tolerance:
+    position: [0.01, 0.02]

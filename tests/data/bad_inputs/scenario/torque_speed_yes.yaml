@@ -1,0 +1,3 @@
+duration: 5
+ik:
+  torque_speed: {enabled: yes}

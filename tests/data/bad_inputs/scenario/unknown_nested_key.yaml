@@ -1,0 +1,3 @@
+duration: 5
+ik:
+  tolerence: {position: 0.01}

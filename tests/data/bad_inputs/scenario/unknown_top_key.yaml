@@ -1,0 +1,2 @@
+duration: 5
+durration: 5

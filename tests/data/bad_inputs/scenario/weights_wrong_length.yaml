@@ -1,0 +1,3 @@
+duration: 5
+ik:
+  weights: {task: [1, 1, 1]}

@@ -1,0 +1,3 @@
+duration: 5
+ik:
+  damper: {omega_n: 20, xi: 0.5}

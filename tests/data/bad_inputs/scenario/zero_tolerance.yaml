@@ -1,0 +1,4 @@
+duration: 5
+ik:
+  tolerance:
+    orientation_deg: 0

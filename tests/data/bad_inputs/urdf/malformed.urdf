@@ -1,0 +1,6 @@
+<?xml version="1.0"?>
+<robot name="broken">
+  <link name="base_link">
+    <inertial>
+  </link>
+</robot>

@@ -1,2 +1,0 @@
-# expect: wrong_type_duration.yaml:2:11: key 'duration': 'ten' is not a number
-duration: ten

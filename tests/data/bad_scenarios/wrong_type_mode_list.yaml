@@ -1,4 +1,0 @@
-# expect: wrong_type_mode_list.yaml:4:9: key 'ik.mode': expected a string
-duration: 5
-ik:
-  mode: [task]
