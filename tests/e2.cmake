@@ -5,3 +5,9 @@ duet_scenario_variant(e2_tension_constrained_3N e2_tension_constrained.yaml "ik.
 duet_scenario_variant(e2_tension_constrained_8N e2_tension_constrained.yaml "ik.spring.force=[0, 0, 8, 0, 0, 0]")
 duet_scenario_variant(e2_tension_task_3N e2_tension_task.yaml "ik.spring.force=[0, 0, 3, 0, 0, 0]")
 duet_scenario_variant(e2_tension_task_8N e2_tension_task.yaml "ik.spring.force=[0, 0, 8, 0, 0, 0]")
+# the press claim at 5 and 15 N (the file runs 10 N), same calibrated k of e2_press_constrained.yaml;
+# the task baseline drops a box at both
+duet_scenario_variant(e2_press_constrained_5N e2_press_constrained.yaml "ik.spring.force=[0, 0, -5, 0, 0, 0]")
+duet_scenario_variant(e2_press_constrained_15N e2_press_constrained.yaml "ik.spring.force=[0, 0, -15, 0, 0, 0]")
+duet_scenario_variant(e2_press_task_5N e2_press_task.yaml "ik.spring.force=[0, 0, -5, 0, 0, 0]")
+duet_scenario_variant(e2_press_task_15N e2_press_task.yaml "ik.spring.force=[0, 0, -15, 0, 0, 0]")

@@ -29,9 +29,19 @@ BOX_HALF = (0.04, 0.045, 0.04)       # m: x (forward), y (between the hands), z
 BOX_X, BOX_Z = 0.532, 1.049
 ROW_CENTER_Y = 0.5 * (-0.150 + 0.1325)
 BOX_MASS = 0.1                       # kg per box
-BOX_GAP = 0.001                      # m between neighbouring boxes
+BOX_GAP = 0.0                        # m between neighbouring boxes: touching, no dead band in the chain
+# the middle box is the row's compliance (a foam block, like the strip's elasticity): stiffness and
+# damping of its spring are the scene's defaults, object.stiffness / object.damping override them
+SOFT_BOX = 1
+SOFT_K = 500.0                       # N/m
+SOFT_DAMPING = 5.0                   # N·s/m
+SOFT_TRAVEL = 0.04                   # m: compression limit
 STAND_TOP = BOX_Z - BOX_HALF[2]      # the boxes rest on it
 TABLE_TOP = 0.75
+
+
+def box_inertia(mass, hx, hy, hz):
+    return [mass / 3 * (hy * hy + hz * hz), mass / 3 * (hx * hx + hz * hz), mass / 3 * (hx * hx + hy * hy)]
 
 
 def fmt(*v):
@@ -71,10 +81,12 @@ def strip_scene():
 
 def boxes_scene():
     tree, root = load()
+    root.find("option").set("noslip_iterations", "20")
     default = root.find("default")
     box_class = ET.SubElement(default, "default", {"class": "e2_box"})
-    ET.SubElement(box_class, "geom", type="box", contype="1", conaffinity="3", condim="3",
-                  friction="1.0 0.005 0.0001", rgba="0.85 0.35 0.2 1")
+    ET.SubElement(box_class, "geom", type="box", contype="1", conaffinity="3", condim="4", priority="1",
+                  friction="1.0 0.02 0.001", solref="0.005 1", solimp="0.99 0.99 0.001",
+                  rgba="0.85 0.35 0.2 1")
     world = root.find("worldbody")
     ET.SubElement(world, "geom", {"class": "support", "name": "e2_stand", "type": "box",
                                   "size": fmt(0.03, 0.10, 0.5 * (STAND_TOP - TABLE_TOP)),
@@ -82,18 +94,33 @@ def boxes_scene():
                                   "material": "table"})
     keyframe_extra = []
     colors = ["0.85 0.35 0.2 1", "0.25 0.55 0.85 1", "0.35 0.7 0.3 1"]
+    hx, hy, hz = BOX_HALF
     for i in range(3):
-        y = ROW_CENTER_Y + (i - 1) * (2 * BOX_HALF[1] + BOX_GAP)
+        y = ROW_CENTER_Y + (i - 1) * (2 * hy + BOX_GAP)
         z = BOX_Z + 0.0005
         b = ET.SubElement(world, "body", name=f"e2_box{i}", pos=fmt(BOX_X, y, z))
         ET.SubElement(b, "freejoint", name=f"e2_box{i}_free")
-        # the compiler does not infer inertia (inertiafromgeom="false"): a solid box's
-        hx, hy, hz = BOX_HALF
-        inertia = [BOX_MASS / 3 * (hy * hy + hz * hz), BOX_MASS / 3 * (hx * hx + hz * hz), BOX_MASS / 3 * (hx * hx + hy * hy)]
-        ET.SubElement(b, "inertial", pos="0 0 0", mass=fmt(BOX_MASS), diaginertia=fmt(*inertia))
-        ET.SubElement(b, "geom", {"class": "e2_box", "name": f"e2_box{i}_geom", "size": fmt(*BOX_HALF),
-                                  "rgba": colors[i]})
         keyframe_extra += [BOX_X, y, z, 1, 0, 0, 0]
+        if i != SOFT_BOX:
+            # the compiler does not infer inertia (inertiafromgeom="false"): a solid box's
+            ET.SubElement(b, "inertial", pos="0 0 0", mass=fmt(BOX_MASS), diaginertia=fmt(*box_inertia(BOX_MASS, hx, hy, hz)))
+            ET.SubElement(b, "geom", {"class": "e2_box", "name": f"e2_box{i}_geom", "size": fmt(*BOX_HALF),
+                                      "rgba": colors[i]})
+            continue
+        # the soft box: two halves (y < 0 and y > 0 of the box frame) on a slide joint along the row
+        # with a linear spring; under load the second half slides into the first (parent and child
+        # geoms do not collide), so the box reads as one block getting thinner
+        m = 0.5 * BOX_MASS
+        ET.SubElement(b, "inertial", pos=fmt(0, -0.5 * hy, 0), mass=fmt(m), diaginertia=fmt(*box_inertia(m, hx, 0.5 * hy, hz)))
+        ET.SubElement(b, "geom", {"class": "e2_box", "name": f"e2_box{i}_geom", "size": fmt(hx, 0.5 * hy, hz),
+                                  "pos": fmt(0, -0.5 * hy, 0), "rgba": colors[i]})
+        h = ET.SubElement(b, "body", name=f"e2_box{i}_half", pos="0 0 0")
+        ET.SubElement(h, "joint", name=f"e2_box{i}_spring", type="slide", axis="0 1 0", stiffness=fmt(SOFT_K),
+                      damping=fmt(SOFT_DAMPING), range=fmt(-SOFT_TRAVEL, 0.002), limited="true")
+        ET.SubElement(h, "inertial", pos=fmt(0, 0.5 * hy, 0), mass=fmt(m), diaginertia=fmt(*box_inertia(m, hx, 0.5 * hy, hz)))
+        ET.SubElement(h, "geom", {"class": "e2_box", "name": f"e2_box{i}_half_geom", "size": fmt(hx, 0.5 * hy, hz),
+                                  "pos": fmt(0, 0.5 * hy, 0), "rgba": colors[i]})
+        keyframe_extra += [0]
     key = root.find("keyframe/key[@name='home']")
     key.set("qpos", key.get("qpos") + " " + fmt(*keyframe_extra))
     write(tree, "e2_boxes", "three boxes on a stand between the hands")

@@ -31,18 +31,30 @@ class Boxes final : public SceneObject {
       if (body_[i] < 0)
         throw InputError("", "object.type",
                          "boxes: the scene has no body '" + name + "' (use model: {mjcf: models/e2_boxes.xml})");
-      if (p.mass > 0.0) {  // scale mass and inertia together (a box of the same shape)
-        const double s = p.mass / m.body_mass[body_[i]];
-        m.body_mass[body_[i]] = p.mass;
-        for (int k = 0; k < 3; ++k) m.body_inertia[3 * body_[i] + k] *= s;
+      if (p.mass > 0.0) {  // scale mass and inertia together (a box of the same shape), halves alike
+        double total = 0.0;
+        for (int b = 0; b < m.nbody; ++b)
+          if (in_subtree(m, b, body_[i])) total += m.body_mass[b];
+        const double s = p.mass / total;
+        for (int b = 0; b < m.nbody; ++b)
+          if (in_subtree(m, b, body_[i])) {
+            m.body_mass[b] *= s;
+            for (int k = 0; k < 3; ++k) m.body_inertia[3 * b + k] *= s;
+          }
       }
+    }
+    // the soft box's spring (a slide joint between its halves): the scenario's stiffness / damping
+    spring_ = mj_name2id(&m, mjOBJ_JOINT, "e2_box1_spring");
+    if (spring_ >= 0) {
+      if (p.stiffness > 0.0) m.jnt_stiffness[spring_] = p.stiffness;
+      if (p.damping > 0.0) m.dof_damping[m.jnt_dofadr[spring_]] = p.damping;
     }
     side_.assign(static_cast<size_t>(m.ngeom), kNone);
     for (int g = 0; g < m.ngeom; ++g) {
       const int b = m.geom_bodyid[g];
       Side s = kNone;
       for (int i = 0; i < kBoxes; ++i)
-        if (b == body_[i]) s = kBox;
+        if (in_subtree(m, b, body_[i])) s = kBox;
       if (s == kNone && in_subtree(m, b, r_hand)) s = kRight;
       if (s == kNone && in_subtree(m, b, l_hand)) s = kLeft;
       side_[static_cast<size_t>(g)] = s;
@@ -50,6 +62,10 @@ class Boxes final : public SceneObject {
       if (s != kNone && (m.geom_contype[g] || m.geom_conaffinity[g])) m.geom_friction[3 * g] = p.friction;
     }
     site_ = plant.site_id(Hand::right);
+    // the force's averaging window: enough slots for one sample per physics step
+    const double h = m.opt.timestep > 0 ? m.opt.timestep : 1e-3;
+    window_t_.assign(static_cast<size_t>(p.force_window / h) + 2, 0.0);
+    window_f_.assign(window_t_.size(), 0.0);
   }
 
   void set_grasp(Plant& plant, bool on) override {
@@ -77,10 +93,11 @@ class Boxes final : public SceneObject {
     }
     fig_.force_right = right;
     fig_.force_left = left;
-    fig_.force = 0.5 * (right + left);
+    fig_.force = average(t, 0.5 * (right + left));
     if (!fig_.grasped || fig_.dropped) return;
+    // across the pressing axis (r_ee z) only: along it the boxes move by the squeeze of the soft box
     for (int i = 0; i < kBoxes; ++i)
-      if ((in_hand_frame(d, body_[i]) - place_[i]).norm() > p_.drop_distance) {
+      if ((in_hand_frame(d, body_[i]) - place_[i]).head<2>().norm() > p_.drop_distance) {
         fig_.dropped = true;
         fig_.drop_time = t;
         break;
@@ -90,6 +107,18 @@ class Boxes final : public SceneObject {
   const ObjectFigures& figures() const override { return fig_; }
 
  private:
+  // mean of the samples of the last force_window seconds (this one included; 0 = this sample)
+  double average(double t, double f) {
+    const size_t cap = window_t_.size();
+    if (count_ == cap) head_ = (head_ + 1) % cap, --count_;  // full: the oldest goes (window > cap·h)
+    const size_t tail = (head_ + count_) % cap;
+    window_t_[tail] = t, window_f_[tail] = f, ++count_;
+    while (count_ > 1 && window_t_[head_] <= t - p_.force_window) head_ = (head_ + 1) % cap, --count_;
+    double sum = 0.0;
+    for (size_t i = 0; i < count_; ++i) sum += window_f_[(head_ + i) % cap];
+    return sum / static_cast<double>(count_);
+  }
+
   Vector3d in_hand_frame(const mjData& d, int body) const {
     const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d.site_xmat + 9 * site_);
     const Eigen::Map<const Vector3d> p(d.site_xpos + 3 * site_), x(d.xpos + 3 * body);
@@ -102,6 +131,9 @@ class Boxes final : public SceneObject {
   std::array<Vector3d, kBoxes> place_{};
   std::vector<Side> side_;
   int site_ = -1;
+  int spring_ = -1;  // the soft box's slide joint, -1 when the scene has none
+  std::vector<double> window_t_, window_f_;  // ring buffer of the force's averaging window
+  size_t head_ = 0, count_ = 0;
 };
 
 }  // namespace

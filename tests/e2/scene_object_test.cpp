@@ -1,7 +1,8 @@
 // E2 scene objects against MuJoCo's own numbers: the strip's tension is the force MuJoCo's tendon
 // spring applies (qfrc_passive = −J_tenᵀ·T), one-sided and torn above its threshold; the boxes'
 // pressing force is the contact normal force of MuJoCo's constraint solution (the sum of the
-// pyramid-edge forces efc_force of every hand–box contact); a displaced box is a drop.
+// pyramid-edge forces efc_force of every hand–box contact), averaged over the force window; the
+// soft box's spring takes the scenario's stiffness; a box displaced across the pressing axis is a drop.
 
 #include <gtest/gtest.h>
 
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "duet/error.hpp"
 #include "duet/sim/plant.hpp"
@@ -124,12 +126,13 @@ ObjectParams box_params() {
   return p;
 }
 
-// box i's free joint: position (x, y, z), identity orientation, at rest
-void place_box(Plant& plant, int i, double y_shift) {
+// shifts box i's free joint along world axis `axis` (1 = y: the pressing axis, along which the
+// hands' z axes point; 2 = z: across it, down), identity orientation, at rest
+void place_box(Plant& plant, int i, double shift, int axis = 1) {
   const mjModel& m = plant.model();
   const int body = mj_name2id(&m, mjOBJ_BODY, ("e2_box" + std::to_string(i)).c_str());
   const int adr = m.jnt_qposadr[m.body_jntadr[body]];
-  plant.mutable_data().qpos[adr + 1] += y_shift;
+  plant.mutable_data().qpos[adr + axis] += shift;
   plant.forward();
 }
 
@@ -176,30 +179,80 @@ TEST(Boxes, PressingForceIsTheNormalForceOfMuJoCosContactSolution) {
 TEST(Boxes, FrictionAndMassOfTheScenarioAreSetOnTheModel) {
   Plant plant = Plant::load(kModels + "/e2_boxes.xml");
   const mjModel& m = plant.model();
-  const int b = mj_name2id(&m, mjOBJ_BODY, "e2_box1");
-  const double I0 = m.body_inertia[3 * b];
-  const double mass0 = m.body_mass[b];
+  const int b = mj_name2id(&m, mjOBJ_BODY, "e2_box0");
+  const int h1 = mj_name2id(&m, mjOBJ_BODY, "e2_box1"), h2 = mj_name2id(&m, mjOBJ_BODY, "e2_box1_half");
+  ASSERT_GE(h2, 0);
+  const double I0 = m.body_inertia[3 * b], I1 = m.body_inertia[3 * h2];
+  const double mass0 = m.body_mass[b], mass1 = m.body_mass[h1] + m.body_mass[h2];
   auto boxes = make_scene_object(box_params(), plant);
   EXPECT_EQ(m.body_mass[b], 0.2);
   EXPECT_NEAR(m.body_inertia[3 * b], I0 * 0.2 / mass0, 1e-15);
+  // the soft box: its two halves together have the box mass
+  EXPECT_NEAR(m.body_mass[h1] + m.body_mass[h2], 0.2, 1e-15);
+  EXPECT_NEAR(m.body_inertia[3 * h2], I1 * 0.2 / mass1, 1e-15);
   EXPECT_EQ(m.geom_friction[3 * mj_name2id(&m, mjOBJ_GEOM, "e2_box1_geom")], 1.2);
+  EXPECT_EQ(m.geom_friction[3 * mj_name2id(&m, mjOBJ_GEOM, "e2_box1_half_geom")], 1.2);
   EXPECT_EQ(m.geom_friction[3 * mj_name2id(&m, mjOBJ_GEOM, "r_hand_collision0")], 1.2);
 }
 
-TEST(Boxes, BoxLeavingItsPlaceInTheHandFrameIsADropOnlyWhileGrasped) {
+TEST(Boxes, BoxLeavingItsPlaceAcrossThePressingAxisIsADropOnlyWhileGrasped) {
   Plant plant = Plant::load(kModels + "/e2_boxes.xml");
   auto boxes = make_scene_object(box_params(), plant);
-  place_box(plant, 1, 0.02);  // not grasped: no drop
+  place_box(plant, 1, -0.02, 2);  // not grasped: no drop
   boxes->update(plant, 0.1);
   EXPECT_FALSE(boxes->figures().dropped);
   boxes->set_grasp(plant, true);
-  place_box(plant, 1, 0.02);  // 2 cm from its grasped place: within 3 cm
+  place_box(plant, 2, -0.05, 1);  // 5 cm along the pressing axis (the squeeze): not a drop
+  boxes->update(plant, 0.15);
+  EXPECT_FALSE(boxes->figures().dropped);
+  place_box(plant, 1, -0.02, 2);  // 2 cm down from its grasped place: within 3 cm
   boxes->update(plant, 0.2);
   EXPECT_FALSE(boxes->figures().dropped);
-  place_box(plant, 1, 0.02);  // 4 cm
+  place_box(plant, 1, -0.02, 2);  // 4 cm
   boxes->update(plant, 0.3);
   EXPECT_TRUE(boxes->figures().dropped);
   EXPECT_EQ(boxes->figures().drop_time, 0.3);
+}
+
+TEST(Boxes, SoftBoxSpringTakesTheScenarioStiffnessAndDamping) {
+  Plant plant = Plant::load(kModels + "/e2_boxes.xml");
+  const mjModel& m = plant.model();
+  const int j = mj_name2id(&m, mjOBJ_JOINT, "e2_box1_spring");
+  ASSERT_GE(j, 0);
+  const double k0 = m.jnt_stiffness[j], b0 = m.dof_damping[m.jnt_dofadr[j]];
+  EXPECT_GT(k0, 0.0);
+  {
+    auto boxes = make_scene_object(box_params(), plant);  // 0: as in the scene
+    EXPECT_EQ(m.jnt_stiffness[j], k0);
+    EXPECT_EQ(m.dof_damping[m.jnt_dofadr[j]], b0);
+  }
+  ObjectParams p = box_params();
+  p.stiffness = 321.0;
+  p.damping = 2.5;
+  auto boxes = make_scene_object(p, plant);
+  EXPECT_EQ(m.jnt_stiffness[j], 321.0);
+  EXPECT_EQ(m.dof_damping[m.jnt_dofadr[j]], 2.5);
+}
+
+TEST(Boxes, ForceIsTheMeanOverTheForceWindow) {
+  Plant plant = Plant::load(kModels + "/e2_boxes.xml");
+  ObjectParams p = box_params();
+  p.force_window = 0.0025;  // the samples of the last 2.5 ms: this one and the two before
+  auto boxes = make_scene_object(p, plant);
+  place_box(plant, 0, -0.0075);  // pressed into the right palm: a contact force
+  std::vector<double> raw;
+  for (int i = 0; i < 5; ++i) {
+    if (i == 3) place_box(plant, 0, -0.0005);  // deeper: a larger force from now on
+    boxes->update(plant, 0.001 * (i + 1));
+    raw.push_back(0.5 * (boxes->figures().force_right + boxes->figures().force_left));
+    ASSERT_GT(raw.back(), 0.0);
+    const size_t from = raw.size() >= 3 ? raw.size() - 3 : 0;
+    double mean = 0.0;
+    for (size_t k = from; k < raw.size(); ++k) mean += raw[k];
+    mean /= static_cast<double>(raw.size() - from);
+    EXPECT_NEAR(boxes->figures().force, mean, 1e-12 * mean) << "sample " << i;
+  }
+  EXPECT_GT(raw[3], raw[2]);
 }
 
 std::string slurp(const std::string& path) {

@@ -22,13 +22,17 @@ namespace duet::sim {
 struct ObjectParams {
   std::string type = "none";  // none | strip | boxes
   // the object's own parameters, filled by app/object_spec.cpp from the scenario's `object:` map
-  double stiffness = 0.0;        // N/m (strip: its elastic stiffness, the tendon spring k_object)
-  double damping = 0.0;          // N·s/m (strip: the tendon's damping while grasped)
+  double stiffness = 0.0;        // N/m (strip: its elastic stiffness, the tendon spring k_object;
+                                 //      boxes: the soft middle box's spring, 0 = as in the scene)
+  double damping = 0.0;          // N·s/m (strip: the tendon's damping while grasped; boxes: the soft
+                                 //        box's spring damping, 0 = as in the scene)
   double tear_force = 0.0;       // N   (strip: tension above which it tears; 0 = never)
   double slack_force = 0.0;      // N   (strip: tension below which it counts as slack)
   double drop_distance = 0.05;   // m   (boxes: a box this far from its place between the hands is dropped)
   double friction = 1.0;         // palm–object sliding friction (boxes: set on the boxes and the hands)
   double mass = 0.0;             // kg per box, 0 = as in the scene
+  double force_window = 0.0;     // s   (boxes: the force is the mean over this window, a force sensor's
+                                 //      bandwidth; 0 = the force of the last step alone)
 };
 
 struct ObjectFigures {
@@ -64,10 +68,12 @@ std::unique_ptr<SceneObject> make_scene_object(const ObjectParams& params, Plant
 //   slack    grasped, not torn, T < slack_force
 std::unique_ptr<SceneObject> make_strip(const ObjectParams& params, Plant& plant);
 
-// The three boxes of models/e2_boxes.xml (bodies e2_box0..2). Force: the mean of the two hands'
-// summed contact normal forces on the boxes (mj_contactForce over every hand–box contact).
-// At grasp each box's place in the right hand's frame (r_ee) is stored; while grasped, a box
-// farther than drop_distance from its place is dropped.
+// The three boxes of models/e2_boxes.xml (bodies e2_box0..2; the middle one is soft: two halves on
+// the slide joint e2_box1_spring, stiffness / damping from params when > 0). Force: the mean of the
+// two hands' summed contact normal forces on the boxes (mj_contactForce over every hand–box
+// contact), averaged over the last params.force_window seconds. At grasp each box's place in the
+// right hand's frame (r_ee) is stored; while grasped, a box farther than drop_distance from its
+// place across the pressing axis (r_ee x–y) is dropped.
 std::unique_ptr<SceneObject> make_boxes(const ObjectParams& params, Plant& plant);
 
 }  // namespace duet::sim

@@ -1,0 +1,74 @@
+# E2 — three boxes pressed between the hands, lifted and moved (paper Section V-B, Fig. 1 (c)(d)),
+# the proposed method: the relative pose of the hands is a 6-D inequality band about the spring
+# target d*_spring = d* + f ⊘ k (SPEC §2); friction from the palms holds the boxes.
+#
+# f along −z of the right hand frame (its z axis points at the left hand) pushes: pressing. The
+# middle box is soft (a spring of k_object = object.stiffness between its halves), the others rigid.
+# The force is measured from MuJoCo's contacts between the hands and the boxes (mj_contactForce,
+# mean of the two hands, over 20 ms); the spring stiffness k of the IK is the calibrated effective
+# stiffness of hands and boxes in series (docs/e2.md, scenarios/e2_calibrate_press.yaml).
+# The move asks the right hand 0.42 m forward and 0.30 m up: past the reach of the arms.
+name: e2_press_constrained
+description: three boxes pressed at 10 N, lifted and moved beyond the workspace (constrained)
+seed: 1
+duration: 16
+model: {mjcf: models/e2_boxes.xml}
+control: {dt: 0.001, substeps: 1}
+object:
+  type: boxes
+  stiffness: 500        # N/m, k_object: the soft middle box's spring
+  damping: 5            # N·s/m
+  friction: 1.0
+  mass: 0.1             # kg per box
+  drop_distance: 0.03   # m across the pressing axis, in the right hand's frame
+  force_window: 0.02    # s: the force is the mean over 20 ms (a force sensor's bandwidth)
+ik:
+  mode: constrained
+  bimanual: false
+  relative_target: home
+  tolerance: {position: 0.001, orientation_deg: 0.5}
+  damper: {omega_n: 20, xi: 1}
+  gains:
+    K: [100, 100, 100, 100, 100, 100]
+    D: [20, 20, 20, 20, 20, 20]
+  weights: {task: [1, 1, 1, 0.1, 0.1, 0.1], smoothing: 1.0e-4, posture: 1.0e-4}
+  spring:
+    force: [0, 0, -10, 0, 0, 0]              # N: −z pushes (pressing)
+    stiffness: [417, 417, 417, 100, 100, 100]   # N/m: k = k_eff, calibrated (500·8.35/10)
+stabilizer: {omega: 100}
+phases:
+  - name: approach                 # each hand 6.25 mm inward: the palms just touch the row
+    duration: 2
+    mode: task                     # the band about d*_spring would hold the hands apart
+    primary: {type: min_jerk, to: {from: home, offset: [0, 0.00625, 0]}, duration: 1.5}
+    secondary: {type: min_jerk, to: {from: home, offset: [0, -0.00625, 0]}, duration: 1.5}
+  - name: press                    # the spring target squeezes the row by f/k
+    duration: 2
+    bimanual: true
+    mode: constrained
+    capture_relative_target: true
+    grasp: true
+    primary: {type: hold, at: phase_start}
+  - name: hold
+    duration: 2
+    measure: true
+    primary: {type: hold, at: phase_start}
+  - name: lift_and_move            # beyond the reach at its end
+    duration: 4
+    measure: true
+    primary: {type: min_jerk, to: {from: phase_start, offset: [0.42, 0, 0.3]}, duration: 3}
+  - name: back                     # 3 cm above the stand (the boxes may have slipped down)
+    duration: 4
+    measure: true
+    primary: {type: min_jerk, to: {from: home, offset: [0, 0.00625, 0.03]}, duration: 3}
+  - name: release                  # the hands open 2 cm each: the boxes drop onto the stand
+    bimanual: false
+    grasp: false
+    mode: task
+    primary: {type: min_jerk, to: {from: phase_start, offset: [0, -0.02, 0]}, duration: 1}
+    secondary: {type: min_jerk, to: {from: phase_start, offset: [0, 0.02, 0]}, duration: 1}
+expect:
+  - object.dropped == 0
+  - object.force.relative_error.max <= 0.25
+  - object.force.relative_error.min >= -0.25
+  - qp.held_cycles == 0
