@@ -12,6 +12,7 @@ import argparse
 import csv
 import json
 import pathlib
+import re
 import sys
 
 import matplotlib
@@ -31,7 +32,23 @@ def load(run):
             t.append(float(row["t"]))
             f.append(float(row["obj_force"]))
             ph.append(int(row["phase"]))
+    s["mode"] = scenario_mode(run) or s["mode"]
     return s, t, f
+
+
+def scenario_mode(run):
+    """ik.mode of the run's resolved scenario.yaml: summary.json's mode is the one at the end of the run
+    (an E2 release phase switches to task)."""
+    path = run / "scenario.yaml"
+    if not path.exists():
+        return None
+    in_ik = False
+    for line in path.read_text().splitlines():
+        if re.match(r"^\S", line):
+            in_ik = line.startswith("ik:")
+        elif in_ik and (m := re.match(r"^  mode:\s*(\w+)", line)):
+            return m.group(1)
+    return None
 
 
 def main():
@@ -55,10 +72,16 @@ def main():
         e = o["force"]["relative_error"]
         label = None if key in labelled else f"{'tension' if key[0] == 'strip' else 'press'}, {key[1]}"
         labelled.add(key)
-        ax_f.errorbar([fc], [m["median"]], yerr=[[m["median"] - m["min"]], [m["max"] - m["median"]]],
+        x = fc * (0.98 if s["mode"] == "constrained" else 1.02)  # side by side at the same f
+        ax_f.errorbar([x], [m["median"]], yerr=[[m["median"] - m["min"]], [m["max"] - m["median"]]],
                       color=color, marker=marker, capsize=3, linestyle="none", label=label)
-        ax_e.errorbar([fc], [100 * e["median"]], yerr=[[100 * (e["median"] - e["min"])], [100 * (e["max"] - e["median"])]],
+        ax_e.errorbar([x], [100 * e["median"]], yerr=[[100 * (e["median"] - e["min"])], [100 * (e["max"] - e["median"])]],
                       color=color, marker=marker, capsize=3, linestyle="none", label=label)
+        if o.get("dropped") or o.get("torn"):  # the object failed: say when
+            what = "drop" if o.get("dropped") else "torn"
+            when = o.get("drop_time") if o.get("dropped") else o.get("tear_time")
+            ax_e.annotate(f"{what} {when:.1f} s", (x, 100 * e["median"]), textcoords="offset points",
+                          xytext=(6, -12), fontsize=7, color=color)
         fmax = max(fmax, fc, min(m["max"], 3 * fc))
     ax_f.plot([0, fmax], [0, fmax], "k--", lw=0.8, label="F = f")
     ax_f.set_xlabel("commanded f [N]")
@@ -72,6 +95,9 @@ def main():
     ax_e.set_ylim(-110, 150)
     ax_e.legend(fontsize=8)
     fig.suptitle("E2: commanded against measured force over the measure phases")
+    if len({s["object"]["type"] for _, s, _, _ in runs}) == 1:  # one object: name it
+        kind = "tension (strip)" if runs[0][1]["object"]["type"] == "strip" else "pressing (three boxes)"
+        fig.suptitle(f"E2 {kind}: commanded against measured force over the measure phases")
     fig.tight_layout()
     fig.savefig(a.out, dpi=120)
 
