@@ -1,5 +1,6 @@
 // Three boxes pressed between the hands (E2, paper Section V-B): pressing force from MuJoCo's
 // contact forces, drop detection in the right hand's frame.
+#include <algorithm>
 #include <array>
 #include <string>
 #include <vector>
@@ -70,6 +71,7 @@ class Boxes final : public SceneObject {
 
   void set_grasp(Plant& plant, bool on) override {
     fig_.grasped = on;
+    fig_.displacement = 0.0;
     if (!on) return;
     const mjData& d = plant.data();
     for (int i = 0; i < kBoxes; ++i) place_[i] = in_hand_frame(d, body_[i]);
@@ -93,15 +95,18 @@ class Boxes final : public SceneObject {
     }
     fig_.force_right = right;
     fig_.force_left = left;
-    fig_.force = average(t, 0.5 * (right + left));
-    if (!fig_.grasped || fig_.dropped) return;
+    fig_.force_raw = 0.5 * (right + left);
+    fig_.force = average(t, fig_.force_raw);
+    if (!fig_.grasped) return;
     // across the pressing axis (r_ee z) only: along it the boxes move by the squeeze of the soft box
-    for (int i = 0; i < kBoxes; ++i)
-      if ((in_hand_frame(d, body_[i]) - place_[i]).head<2>().norm() > p_.drop_distance) {
-        fig_.dropped = true;
-        fig_.drop_time = t;
-        break;
-      }
+    double worst = 0.0;
+    for (int i = 0; i < kBoxes; ++i) worst = std::max(worst, (in_hand_frame(d, body_[i]) - place_[i]).head<2>().norm());
+    fig_.displacement = worst;
+    fig_.max_displacement = std::max(fig_.max_displacement, worst);
+    if (!fig_.dropped && worst > p_.drop_distance) {
+      fig_.dropped = true;
+      fig_.drop_time = t;
+    }
   }
 
   const ObjectFigures& figures() const override { return fig_; }

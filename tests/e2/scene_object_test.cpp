@@ -205,13 +205,23 @@ TEST(Boxes, BoxLeavingItsPlaceAcrossThePressingAxisIsADropOnlyWhileGrasped) {
   place_box(plant, 2, -0.05, 1);  // 5 cm along the pressing axis (the squeeze): not a drop
   boxes->update(plant, 0.15);
   EXPECT_FALSE(boxes->figures().dropped);
+  // r_ee z is world y to ~1e-4 rad: the 5 cm along it leave a few µm across it
+  EXPECT_NEAR(boxes->figures().displacement, 0.0, 1e-5);
   place_box(plant, 1, -0.02, 2);  // 2 cm down from its grasped place: within 3 cm
   boxes->update(plant, 0.2);
   EXPECT_FALSE(boxes->figures().dropped);
+  EXPECT_NEAR(boxes->figures().displacement, 0.02, 1e-5);
   place_box(plant, 1, -0.02, 2);  // 4 cm
   boxes->update(plant, 0.3);
   EXPECT_TRUE(boxes->figures().dropped);
   EXPECT_EQ(boxes->figures().drop_time, 0.3);
+  EXPECT_NEAR(boxes->figures().max_displacement, 0.04, 1e-5);
+  place_box(plant, 1, 0.04, 2);  // back in place: the drop and the largest displacement stay
+  boxes->update(plant, 0.4);
+  EXPECT_TRUE(boxes->figures().dropped);
+  EXPECT_EQ(boxes->figures().drop_time, 0.3);
+  EXPECT_NEAR(boxes->figures().displacement, 0.0, 1e-5);  // box 2, still 5 cm along the axis
+  EXPECT_NEAR(boxes->figures().max_displacement, 0.04, 1e-5);
 }
 
 TEST(Boxes, SoftBoxSpringTakesTheScenarioStiffnessAndDamping) {
@@ -245,6 +255,7 @@ TEST(Boxes, ForceIsTheMeanOverTheForceWindow) {
     if (i == 3) place_box(plant, 0, -0.0005);  // deeper: a larger force from now on
     boxes->update(plant, 0.001 * (i + 1));
     raw.push_back(0.5 * (boxes->figures().force_right + boxes->figures().force_left));
+    EXPECT_EQ(boxes->figures().force_raw, raw.back());
     ASSERT_GT(raw.back(), 0.0);
     const size_t from = raw.size() >= 3 ? raw.size() - 3 : 0;
     double mean = 0.0;

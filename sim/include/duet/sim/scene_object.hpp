@@ -46,6 +46,10 @@ struct ObjectFigures {
   double tear_tension = 0.0;  // N: the strip's tension in the cycle it tore
   double force_right = 0.0;   // N: boxes: normal force of the right hand on the boxes
   double force_left = 0.0;    // N: boxes: normal force of the left hand on the boxes
+  double force_raw = 0.0;     // N: boxes: this step's force, before the force_window average
+  double displacement = 0.0;      // m: boxes: the largest distance of a box from its place across the
+                                  //    pressing axis (r_ee x–y), this cycle, while grasped
+  double max_displacement = 0.0;  // m: boxes: the largest displacement since the grasp
 };
 
 class SceneObject {
