@@ -7,8 +7,10 @@ The robot scene is copied unchanged; each E2 scene adds its object (SPEC §4, pa
                 site l_ee (stiffness set by the run from the scenario; rest length captured when the
                 hands grasp; invisible until then and after it tears)
   e2_boxes.xml  three boxes in a row between the hands at their home pose (hands' z axes along world
-                y, 0.30 m apart), resting on a stand on the table; free joints, so the home keyframe
-                grows by 7 numbers per box
+                y, 0.30 m apart), touching, resting on a stand on the table; free joints, so the home
+                keyframe grows by 7 numbers per box (8 for the soft middle box: two halves on a
+                spring slide joint, the row's compliance); stiff, linear box contacts that win over
+                the hands' and the stand's (priority 1) and a no-slip pass (noslip_iterations)
 
 A generator rather than <include>: MuJoCo 2.2.2 requires a keyframe's qpos to have nq numbers, and
 the boxes' free joints change nq. Run: python3 models/tools/gen_e2_scenes.py [--out DIR]

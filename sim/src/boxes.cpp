@@ -1,5 +1,6 @@
 // Three boxes pressed between the hands (E2, paper Section V-B): pressing force from MuJoCo's
-// contact forces, drop detection in the right hand's frame.
+// contact forces (averaged over a short window), the soft middle box's spring from the scenario,
+// drop detection across the pressing axis in the right hand's frame.
 #include <algorithm>
 #include <array>
 #include <string>
