@@ -569,6 +569,8 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     fj["weak_actuator_clamped_cycles"] = weak_clamped_cycles;
     fj["push_cycles"] = push_cycles;
     json pj = json::array();
+    int recovered = 0;
+    double max_excursion = 0.0, max_recovery = 0.0;
     for (std::size_t i = 0; i < fs_.pushes.size(); ++i) {
       const Push& u = fs_.pushes[i];
       const PushMonitor::Figures& f = push_monitor.figures()[i];
@@ -581,8 +583,15 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
                     {"excursion_time", f.excursion_time},
                     {"recovered", f.recovery_time.has_value()},
                     {"recovery_time", f.recovery_time ? json(*f.recovery_time) : json(nullptr)}});
+      recovered += f.recovery_time.has_value();
+      max_excursion = std::max(max_excursion, f.excursion);
+      if (f.recovery_time) max_recovery = std::max(max_recovery, *f.recovery_time);
     }
     fj["pushes"] = pj;
+    // over all pushes, for expect: lines (m, s)
+    fj["pushes_recovered"] = recovered;
+    fj["push_max_excursion"] = max_excursion;
+    fj["push_max_recovery_time"] = max_recovery;
   }
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);

@@ -32,6 +32,31 @@ duet_scenario_variant(e1_constrained_soft_damper e1_tracking_constrained.yaml
 duet_scenario_variant(e1_constrained_other_phase e1_tracking_constrained.yaml "trajectory.phase=[0.5, 0, 1.0]" duration=53)
 duet_scenario_variant(e1_task_005hz e1_tracking_task.yaml trajectory.frequency=0.05 duration=23)
 
+# Faults (docs/faults.md). Sensor noise σ = 1e-4 rad, 2 cycles of latency and 1 % lost packets
+# together: the reference keeps its band (it does not depend on the sensors) and the plant stays
+# within band + 3 mm / 0.5°, with a stabilizer slow enough for a 2-3 cycle delay (ω = 60 rad/s;
+# ω = 100 rad/s goes unstable from 3 cycles, or 2 with noise).
+duet_scenario_variant(e1_constrained_sensor_faults e1_tracking_constrained.yaml
+  faults.latency=2 faults.drop_rate=0.01 faults.noise.position=1e-4 stabilizer.omega=60
+  "expect.2=relative_error.plant.max_abs <= tolerance + [0.003, 0.003, 0.003, 0.5, 0.5, 0.5]")
+# NaN for 10 cycles, +inf for 3: never a non-finite torque (that would end the run, exit 3), the
+# IK holds on the last finite reading for exactly those cycles, the claim holds
+duet_scenario_variant(e1_constrained_nonfinite_burst e1_tracking_constrained.yaml duration=23
+  "faults.nonfinite=[{start: 10, cycles: 10}, {start: 15, cycles: 3, value: inf}]"
+  "expect.4=faults.safe_hold_cycles == 13")
+# 20 N on the right hand for 0.2 s: recovered, no joint past its limit by more than the plant's own
+# 0.5 mrad without a push (where the reference rides a limit, MuJoCo's soft limit gives a little)
+duet_scenario_variant(e1_constrained_push e1_tracking_constrained.yaml duration=23
+  "faults.push={hand: right, force: [0, 20, 0], start: 10, duration: 0.2}"
+  "expect.2=faults.pushes_recovered == 1" "expect.4=joint_limits.max_violation_plant <= 0.001")
+# 5 control cycles lost: the plant holds the last torque
+duet_scenario_variant(e1_constrained_skipped_cycles e1_tracking_constrained.yaml duration=23
+  "faults.skip={start: 10, cycles: 5}" "expect.4=faults.skipped_cycles == 5")
+# the right shoulder pitch delivers a tenth of its T-N curve: the run completes, the cuts are counted
+duet_scenario_variant(e1_constrained_weak_shoulder e1_tracking_constrained.yaml duration=13
+  "faults.weak_actuator={joints: [r_shoulder_pitch], scale: 0.1}"
+  "expect.2=faults.weak_actuator_clamped_cycles > 0")
+
 # the command line itself
 add_test(NAME cli.no_subcommand_is_bad_usage COMMAND duet)
 set_tests_properties(cli.no_subcommand_is_bad_usage PROPERTIES WILL_FAIL TRUE)
@@ -52,3 +77,13 @@ foreach(sig_code IN ITEMS "INT;130" "TERM;143")
             ${DUET_SCENARIO_RUNS}/interrupt_${sig} ${sig} ${code})
   set_tests_properties(cli.interrupt_${sig} PROPERTIES LABELS "slow" TIMEOUT 300)
 endforeach()
+
+# determinism: the same scenario and seed give the same log byte for byte; memory stays flat
+add_test(NAME cli.determinism
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/determinism.sh $<TARGET_FILE:duet> ${CMAKE_SOURCE_DIR}/scenarios/e1_tracking_constrained.yaml
+          ${DUET_SCENARIO_RUNS}/determinism)
+set_tests_properties(cli.determinism PROPERTIES LABELS "slow" TIMEOUT 600)
+add_test(NAME cli.memory_flat
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/memory.sh $<TARGET_FILE:duet> ${CMAKE_SOURCE_DIR}/scenarios/e1_tracking_constrained.yaml
+          ${DUET_SCENARIO_RUNS}/memory)
+set_tests_properties(cli.memory_flat PROPERTIES LABELS "slow" TIMEOUT 1800)
