@@ -205,7 +205,9 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   for (const char* c : {"fault", "reaction"}) cols.push_back(c);
   for (const std::string& j : robot.qp_joints) cols.push_back("tau_" + j);
   if (object)
-    for (const char* c : {"obj_force", "obj_grasped", "obj_slack", "obj_torn", "obj_dropped"}) cols.push_back(c);
+    for (const char* c : {"obj_force", "obj_force_raw", "obj_displacement", "obj_grasped", "obj_slack", "obj_torn",
+                          "obj_dropped"})
+      cols.push_back(c);
   CsvLog log;
   log.open((out / "log.csv").string(), cols);
 
@@ -497,6 +499,8 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
       if (object) {
         const sim::ObjectFigures& of = object->figures();
         log.value(of.force);
+        log.value(of.force_raw);
+        log.value(of.displacement);
         log.value(static_cast<int>(of.grasped));
         log.value(static_cast<int>(of.slack));
         log.value(static_cast<int>(of.torn));
@@ -539,7 +543,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   const double simulated = static_cast<double>(cycles) * s.dt;
   json& sm = result.summary;
   sm["scenario"] = s.name;
-  sm["mode"] = std::string(ik::to_string(ik.settings().mode));
+  sm["mode"] = s.mode;  // the scenario's ik.mode (phases may switch it for a while, e.g. to release)
   sm["duration_s"] = simulated;
   sm["cycles"] = cycles;
   sm["wall_s"] = wall_s;
@@ -606,6 +610,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     oj["dropped"] = of.dropped;
     oj["drop_time"] = of.dropped ? json(of.drop_time) : json(nullptr);
     oj["slack_cycles"] = object_slack_cycles;
+    oj["max_displacement"] = of.max_displacement;
     oj["force"]["commanded"] = spring_commanded.head<3>().norm();
     if (object_force.count()) {
       oj["force"]["measured"] = {{"median", object_force.quantile(0.5)}, {"min", object_force_min}, {"max", object_force_max}};
