@@ -20,6 +20,7 @@ endif()
 option(DUET_BUILD_TESTS "Build the GoogleTest suite and CTest tests" ON)
 option(DUET_BUILD_BENCHMARKS "Build the Google Benchmark binary" ON)
 option(DUET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DUET_FUZZ "Build the libFuzzer targets fuzz_* (clang; tests/fuzz.cmake, docs/reliability.md)" OFF)
 
 include(GNUInstallDirs)
 
@@ -37,6 +38,10 @@ add_library(duet_warnings INTERFACE)
 target_compile_options(duet_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(DUET_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(DUET_FUZZ)  # every library instrumented for libFuzzer's coverage, with ASan + UBSan (tests/fuzz.cmake)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -5,7 +5,7 @@ include(GoogleTest)
 
 file(GLOB DUET_TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(area IN LISTS DUET_TEST_AREAS)
-  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${area} OR area MATCHES "^(bench|data|consumer|cli|support)$")
+  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${area} OR area MATCHES "^(bench|data|consumer|cli|support|fuzz)$")
     continue()
   endif()
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
@@ -33,3 +33,4 @@ endif()
 # scenario regression tests and command-line tests (tests/cli.cmake), E2 force variants (tests/e2.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/e2.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz.cmake)  # libFuzzer targets, with -DDUET_FUZZ=ON only
