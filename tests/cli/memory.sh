@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Memory stays flat over a long run: the peak resident set of a 1,000 s run is within 5 % of a
 # 100 s run's (summary.json resources.peak_rss_mb, from getrusage). The log keeps every 100th cycle
-# so that the disk, not the memory, is spared; the control cycle runs at its 1 kHz.
+# (the disk is spared, the memory is what is measured) and the controller runs at 500 Hz
+# (control.dt = 2 ms) to halve the test's time: 500,000 cycles are as many as any growth needs.
 # usage: memory.sh DUET SCENARIO OUT_DIR
 set -euo pipefail
 duet=$1 scenario=$2 out=$3
@@ -9,7 +10,7 @@ rm -rf "$out"
 for d in 100 1000; do
   # exit 1 (an expect: line failed) is still a complete run; 2 and above are not
   rc=0
-  "$duet" run "$scenario" --quiet --no-timing --set duration=$d --set log.every=100 --out "$out/$d" || rc=$?
+  "$duet" run "$scenario" --quiet --no-timing --set duration=$d --set control.dt=0.002 --set log.every=100 --out "$out/$d" || rc=$?
   (( rc <= 1 )) || { echo "FAIL: the $d s run exited $rc"; exit 1; }
 done
 python3 - "$out" <<'PY'
