@@ -8,8 +8,11 @@
 //   J = L⁻ᵀ Q,   Qᵀ L⁻¹ N = [R; 0]   (R upper triangular, q×q),
 //
 // so H⁻¹ = J Jᵀ, the primal step direction for a new normal n is z = J₂ J₂ᵀ n and the dual one
-// r = R⁻¹ J₁ᵀ n (J₁: first q columns of J, J₂: the rest). J and R are updated by Givens rotations
-// when a constraint enters or leaves W, never recomputed within a solve.
+// r = R⁻¹ J₁ᵀ n (J₁: first q columns of J, J₂: the rest). J and R are updated when a constraint
+// enters W (one Householder reflection of J₂) or leaves it (Givens rotations), never recomputed
+// within a solve. The kernels are plain loops over contiguous columns (axpy form, or dot products
+// with four accumulators): at n ≈ 20 Eigen's dynamic-size products cost more in dispatch than in
+// arithmetic.
 
 #include <algorithm>
 #include <cmath>
@@ -52,7 +55,92 @@ inline void rotate_columns(double* a, double* b, int n, const Givens& G) {
   }
 }
 
-inline bool finite_or_inf(double v) { return !std::isnan(v); }
+
+// no NaN and no ±∞ in a[0..n) (one vectorisable pass, no early exit)
+inline bool all_finite(const double* a, std::ptrdiff_t n) {
+  // a·0 is 0 for a finite a and NaN for ±∞ or NaN; eight sums keep the pass vectorisable
+  double acc[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  std::ptrdiff_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    for (int k = 0; k < 8; ++k) acc[k] += a[i + k] * 0.0;
+  }
+  for (; i < n; ++i) acc[0] += a[i] * 0.0;
+  double sum = 0.0;
+  for (int k = 0; k < 8; ++k) sum += acc[k];
+  return sum == 0.0;
+}
+
+// aᵀb with four accumulators (the compiler may not reassociate a single sum)
+inline double dot(const double* a, const double* b, int n) {
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += a[i] * b[i];
+    s1 += a[i + 1] * b[i + 1];
+    s2 += a[i + 2] * b[i + 2];
+    s3 += a[i + 3] * b[i + 3];
+  }
+  for (; i < n; ++i) s0 += a[i] * b[i];
+  return (s0 + s1) + (s2 + s3);
+}
+
+// y += α x
+inline void axpy(double alpha, const double* x, double* y, int n) {
+  for (int i = 0; i < n; ++i) y[i] += alpha * x[i];
+}
+
+// y = A(:, c0:c1) x(c0:c1), A column-major (leading dimension lda), rows blocked by 8 so that the
+// partial sums stay in registers across the columns
+inline void gemv(const double* A, int lda, int rows, int c0, int c1, const double* x, double* y) {
+  int i = 0;
+  for (; i + 8 <= rows; i += 8) {
+    double acc[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    for (int c = c0; c < c1; ++c) {
+      const double* Ac = A + static_cast<std::ptrdiff_t>(c) * lda + i;
+      const double xc = x[c];
+      for (int k = 0; k < 8; ++k) acc[k] += Ac[k] * xc;
+    }
+    for (int k = 0; k < 8; ++k) y[i + k] = acc[k];
+  }
+  for (; i + 4 <= rows; i += 4) {
+    double acc[4] = {0.0, 0.0, 0.0, 0.0};
+    for (int c = c0; c < c1; ++c) {
+      const double* Ac = A + static_cast<std::ptrdiff_t>(c) * lda + i;
+      const double xc = x[c];
+      for (int k = 0; k < 4; ++k) acc[k] += Ac[k] * xc;
+    }
+    for (int k = 0; k < 4; ++k) y[i + k] = acc[k];
+  }
+  for (; i < rows; ++i) {
+    double acc = 0.0;
+    for (int c = c0; c < c1; ++c) acc += A[static_cast<std::ptrdiff_t>(c) * lda + i] * x[c];
+    y[i] = acc;
+  }
+}
+
+// y = Aᵀx for the n×n column-major A: four columns at a time share the loads of x
+inline void gemv_t(const double* A, int lda, int n, const double* x, double* y) {
+  int c = 0;
+  for (; c + 4 <= n; c += 4) {
+    const double* A0 = A + static_cast<std::ptrdiff_t>(c) * lda;
+    const double* A1 = A0 + lda;
+    const double* A2 = A1 + lda;
+    const double* A3 = A2 + lda;
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double xi = x[i];
+      s0 += A0[i] * xi;
+      s1 += A1[i] * xi;
+      s2 += A2[i] * xi;
+      s3 += A3[i] * xi;
+    }
+    y[c] = s0;
+    y[c + 1] = s1;
+    y[c + 2] = s2;
+    y[c + 3] = s3;
+  }
+  for (; c < n; ++c) y[c] = dot(A + static_cast<std::ptrdiff_t>(c) * lda, x, n);
+}
 
 }  // namespace
 
@@ -73,6 +161,8 @@ void Solver::resize(int n, int m) {
   u_.resize(nmax_ + 1);
   v_.resize(nmax_);
   w_.resize(std::max(nmax_, 1));
+  hv_.resize(std::max(nmax_, 1));
+  scan_.resize(mmax_ + nmax_);
   W_.reserve(nmax_);
   W_old_.reserve(nmax_);
   in_W_.assign(mmax_ + nmax_, 0);
@@ -93,53 +183,54 @@ bool Solver::validate(const Problem& p, bool check_matrices) const {
   const int n = p.n(), m = p.m();
   if (p.H.cols() != n || p.g.size() != n || p.lb.size() != n || p.ub.size() != n) return false;
   if ((m > 0 && p.C.cols() != n) || p.l.size() != m || p.u.size() != m) return false;
-  if (!p.g.allFinite()) return false;
-  if (check_matrices && (!p.H.allFinite() || !p.C.allFinite())) return false;
-  for (int i = 0; i < m; ++i) {
-    if (!finite_or_inf(p.l[i]) || !finite_or_inf(p.u[i]) || p.l[i] > p.u[i] || p.l[i] == kInf || p.u[i] == -kInf)
-      return false;
-  }
-  for (int j = 0; j < n; ++j) {
-    if (!finite_or_inf(p.lb[j]) || !finite_or_inf(p.ub[j]) || p.lb[j] > p.ub[j] || p.lb[j] == kInf ||
-        p.ub[j] == -kInf)
-      return false;
-  }
-  return true;
+  if (!all_finite(p.g.data(), n)) return false;
+  if (check_matrices && (!all_finite(p.H.data(), p.H.size()) || !all_finite(p.C.data(), p.C.size()))) return false;
+  // l ≤ u (false for a NaN), l < +∞, u > -∞, and the same for the bounds
+  int bad = 0;
+  const double *l = p.l.data(), *u = p.u.data(), *lb = p.lb.data(), *ub = p.ub.data();
+  for (int i = 0; i < m; ++i) bad |= !(l[i] <= u[i]) | (l[i] == kInf) | (u[i] == -kInf);
+  for (int j = 0; j < n; ++j) bad |= !(lb[j] <= ub[j]) | (lb[j] == kInf) | (ub[j] == -kInf);
+  return bad == 0;
 }
 
-// H = Uᵀ U (U = Lᵀ upper triangular, kept in R_ as scratch), then J = U⁻¹ = L⁻ᵀ.
+// H = L Lᵀ (L lower triangular, kept in R_ as scratch; left-looking, in axpy form over L's columns),
+// then J = L⁻ᵀ, upper triangular (Goldfarb–Idnani's starting J for the empty working set).
 bool Solver::factorize(const Problem& p) {
   const int n = p.n();
   const int ld = nmax_;
-  double* U = R_.data();
+  double* L = R_.data();
   double* J = J_.data();
   double hmax = 0.0;
   for (int j = 0; j < n; ++j) hmax = std::max(hmax, std::abs(p.H(j, j)));
   for (int j = 0; j < n; ++j) {
-    double* Uj = U + static_cast<std::ptrdiff_t>(j) * ld;
-    for (int i = 0; i < j; ++i) {
-      const double* Ui = U + static_cast<std::ptrdiff_t>(i) * ld;
-      double sum = p.H(i, j);
-      for (int k = 0; k < i; ++k) sum -= Ui[k] * Uj[k];
-      Uj[i] = sum / Ui[i];
+    double* Lj = L + static_cast<std::ptrdiff_t>(j) * ld;
+    const double* Hj = p.H.data() + static_cast<std::ptrdiff_t>(j) * n;
+    for (int i = j; i < n; ++i) Lj[i] = Hj[i];
+    // L(j:, j) = H(j:, j) - Σ_k L(j, k) L(j:, k)   (left-looking)
+    for (int k = 0; k < j; ++k) {
+      const double* Lk = L + static_cast<std::ptrdiff_t>(k) * ld;
+      axpy(-Lk[j], Lk + j, Lj + j, n - j);
     }
-    double sum = p.H(j, j);
-    for (int k = 0; k < j; ++k) sum -= Uj[k] * Uj[k];
+    const double pivot = Lj[j];
     // [NUMERIC] a pivot below 1e-14 of the largest diagonal: H is not (numerically) positive definite
-    if (!(sum > 1e-14 * hmax)) return false;
-    Uj[j] = std::sqrt(sum);
+    if (!(pivot > 1e-14 * hmax)) return false;
+    const double ljj = std::sqrt(pivot), inv = 1.0 / ljj;
+    Lj[j] = ljj;
+    for (int i = j + 1; i < n; ++i) Lj[i] *= inv;
   }
-  // U J = I, column by column (column-oriented back substitution)
-  for (int j = 0; j < n; ++j) {
-    double* Jj = J + static_cast<std::ptrdiff_t>(j) * ld;
-    for (int i = 0; i < n; ++i) Jj[i] = 0.0;
-    Jj[j] = 1.0;
-    for (int k = j; k >= 0; --k) {
-      const double* Uk = U + static_cast<std::ptrdiff_t>(k) * ld;
-      const double xk = Jj[k] / Uk[k];
-      Jj[k] = xk;
-      for (int i = 0; i < k; ++i) Jj[i] -= xk * Uk[i];
-    }
+  // J = L⁻ᵀ: column k of J is row k of Y = L⁻¹. Forward substitution L Y = I by rows of Y, each
+  // finished row scaled by 1/L(k,k) and eliminated from the rows below (independent axpys)
+  for (int k = 0; k < n; ++k) {
+    double* Jk = J + static_cast<std::ptrdiff_t>(k) * ld;
+    for (int i = 0; i < n; ++i) Jk[i] = 0.0;
+    Jk[k] = 1.0;
+  }
+  for (int k = 0; k < n; ++k) {
+    double* Jk = J + static_cast<std::ptrdiff_t>(k) * ld;
+    const double* Lk = L + static_cast<std::ptrdiff_t>(k) * ld;
+    const double inv = 1.0 / Lk[k];
+    for (int c = 0; c <= k; ++c) Jk[c] *= inv;
+    for (int i = k + 1; i < n; ++i) axpy(-Lk[i], Jk, J + static_cast<std::ptrdiff_t>(i) * ld, k + 1);
   }
   updates_since_factorization_ = 0;
   return true;
@@ -147,17 +238,21 @@ bool Solver::factorize(const Problem& p) {
 
 void Solver::compute_row_scale(const Problem& p) {
   const int n = p.n(), m = p.m();
-  auto scale = row_scale_.head(m);
-  scale.setZero();
-  for (int j = 0; j < n; ++j) scale += p.C.col(j).cwiseAbs2();
+  double* scale = row_scale_.data();
+  for (int i = 0; i < m; ++i) scale[i] = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double* Cj = p.C.data() + static_cast<std::ptrdiff_t>(j) * m;
+    for (int i = 0; i < m; ++i) scale[i] += Cj[i] * Cj[i];
+  }
   for (int i = 0; i < m; ++i) scale[i] = scale[i] > 0.0 ? 1.0 / std::sqrt(scale[i]) : 1.0;
 }
 
 double Solver::normal_dot(const Problem& p, const Active& a, const double* v) const {
   const int n = p.n(), m = p.m();
   if (a.k >= m) return a.sign * v[a.k - m];
+  const double* c = p.C.data() + a.k;
   double sum = 0.0;
-  for (int j = 0; j < n; ++j) sum += p.C(a.k, j) * v[j];
+  for (int j = 0; j < n; ++j) sum += c[static_cast<std::ptrdiff_t>(j) * m] * v[j];
   return a.sign * sum;
 }
 
@@ -175,30 +270,69 @@ bool Solver::is_equality(const Problem& p, int k) const {
 // d = Jᵀ n. A bound's normal is ±e_j: d is ± row j of J (n loads instead of n² flops).
 void Solver::compute_d(const Problem& p, const Active& a) {
   const int n = p.n(), m = p.m();
-  auto J = J_.topLeftCorner(n, n);
+  const int ld = nmax_;
+  const double* J = J_.data();
   if (a.k >= m) {
     const int j = a.k - m;
-    for (int i = 0; i < n; ++i) d_[i] = a.sign * J(j, i);
+    for (int i = 0; i < n; ++i) d_[i] = a.sign * J[j + static_cast<std::ptrdiff_t>(i) * ld];
     return;
   }
-  for (int j = 0; j < n; ++j) w_[j] = a.sign * p.C(a.k, j);
-  d_.head(n).noalias() = J.transpose() * w_.head(n);
+  const double* c = p.C.data() + a.k;
+  for (int j = 0; j < n; ++j) w_[j] = a.sign * c[static_cast<std::ptrdiff_t>(j) * m];
+  gemv_t(J, ld, n, w_.data(), d_.data());
 }
 
-// Adds the normal whose d = Jᵀn is in d_ as column q of R: rotations zero d[q+1..n-1] from the
-// bottom up and are applied to the columns of J (Goldfarb–Idnani, §4 "adding a constraint").
+// The Householder reflection P = I - β v vᵀ (v scaled by 1/max|d₂|) with P d₂ = ‖d₂‖ e₀, and
+// w = J₂ v. Adding the constraint is then J₂ ← J₂ P = J₂ - β w vᵀ: the whole of Goldfarb–Idnani's
+// §4 "adding a constraint" in two passes over J₂ instead of n - q - 1 Givens rotations. The primal
+// step direction is z = J₂ d₂ = scale·(w + ‖d₂‖/scale · J(:,q)). Returns ‖d₂‖ (0 when d₂ = 0).
+double Solver::reflector(int n, int q) {
+  const int ld = nmax_;
+  double* v = hv_.data();
+  double scale = 0.0;
+  for (int i = q; i < n; ++i) scale = std::max(scale, std::abs(d_[i]));
+  if (!(scale > 0.0) || !std::isfinite(scale)) {
+    hbeta_ = 0.0;
+    hscale_ = 1.0;
+    hsigma_ = 0.0;
+    return scale > 0.0 ? scale : 0.0;
+  }
+  const double inv = 1.0 / scale;
+  double tail = 0.0;  // Σ_{i>q} v_i²
+  for (int i = q + 1; i < n; ++i) {
+    v[i] = d_[i] * inv;
+    tail += v[i] * v[i];
+  }
+  const double a = d_[q] * inv;
+  const double sigma = std::sqrt(a * a + tail);
+  // v_q = a - σ, written without cancellation when a > 0 (Parlett)
+  v[q] = a <= 0.0 ? a - sigma : -tail / (a + sigma);
+  const double vv = v[q] * v[q] + tail;
+  // [NUMERIC] a > 0 and a tail below 1e-200 (relative to max|d₂|): d₂ is along e₀ already and no
+  // reflection is applied; 2/vv from a subnormal tail would overflow and break J Jᵀ = H⁻¹
+  hbeta_ = (a > 0.0 && tail < 1e-200) ? 0.0 : 2.0 / vv;
+  hscale_ = scale;
+  hsigma_ = sigma;
+  // w = J₂ v
+  double* w = w_.data();
+  const double* J = J_.data();
+  gemv(J, ld, n, q, n, v, w);
+  return scale * sigma;
+}
+
+// Adds the constraint whose d = Jᵀn is in d_ and whose reflector() was just computed as column q of
+// R: J₂ ← J₂ - β w vᵀ, R(0:q, q) = [d₁; ‖d₂‖].
 void Solver::add_column(int n) {
   const int q = static_cast<int>(W_.size());
   const int ld = nmax_;
   double* J = J_.data();
-  for (int i = n - 1; i > q; --i) {
-    if (d_[i] == 0.0) continue;
-    const Givens G = givens(d_[i - 1], d_[i]);
-    d_[i - 1] = G.h;
-    d_[i] = 0.0;
-    rotate_columns(J + static_cast<std::ptrdiff_t>(i - 1) * ld, J + static_cast<std::ptrdiff_t>(i) * ld, n, G);
+  const double* v = hv_.data();
+  const double* w = w_.data();
+  if (hbeta_ != 0.0) {
+    for (int c = q; c < n; ++c) axpy(-hbeta_ * v[c], w, J + static_cast<std::ptrdiff_t>(c) * ld, n);
   }
-  for (int i = 0; i <= q; ++i) R_(i, q) = d_[i];
+  for (int i = 0; i < q; ++i) R_(i, q) = d_[i];
+  R_(q, q) = hscale_ * hsigma_;
   ++updates_since_factorization_;
 }
 
@@ -244,8 +378,11 @@ void Solver::readd_working_set(const Problem& p) {
     a.equality = is_equality(p, a.k);
     compute_d(p, a);
     const int q = static_cast<int>(W_.size());
-    const double d2 = d_.segment(q, n - q).norm();
-    if (!(d2 > settings.pivot_tol * d_.head(n).norm())) continue;
+    if (q >= n) continue;
+    const double d2 = reflector(n, q);
+    double d1 = 0.0;
+    for (int i = 0; i < q; ++i) d1 += d_[i] * d_[i];
+    if (!(d2 > settings.pivot_tol * std::sqrt(d1 + d2 * d2))) continue;
     add_column(n);
     W_.push_back(a);
     in_W_[a.k] = 1;
@@ -257,24 +394,31 @@ void Solver::readd_working_set(const Problem& p) {
 void Solver::primal_dual_from_working_set(const Problem& p) {
   const int n = p.n();
   const int q = static_cast<int>(W_.size());
-  auto J = J_.topLeftCorner(n, n);
+  const int ld = nmax_;
+  const double* J = J_.data();
+  const double* R = R_.data();
   // v = R⁻ᵀ b (forward substitution, columns of R are contiguous)
   for (int j = 0; j < q; ++j) {
-    double sum = rhs(p, W_[j]);
-    for (int i = 0; i < j; ++i) sum -= R_(i, j) * v_[i];
-    v_[j] = sum / R_(j, j);
+    const double* Rj = R + static_cast<std::ptrdiff_t>(j) * ld;
+    v_[j] = (rhs(p, W_[j]) - dot(Rj, v_.data(), j)) / Rj[j];
   }
   // z = Jᵀ g; w = [v; -z₂]; x = J w
-  z_.head(n).noalias() = J.transpose() * p.g;
+  gemv_t(J, ld, n, p.g.data(), z_.data());
   for (int i = 0; i < q; ++i) w_[i] = v_[i];
   for (int i = q; i < n; ++i) w_[i] = -z_[i];
-  x_.head(n).noalias() = J * w_.head(n);
+  gemv(J, ld, n, 0, n, w_.data(), x_.data());
   // u = R⁻¹ (v + z₁) (back substitution)
   for (int i = 0; i < q; ++i) u_[i] = v_[i] + z_[i];
   for (int j = q - 1; j >= 0; --j) {
-    u_[j] /= R_(j, j);
-    for (int i = 0; i < j; ++i) u_[i] -= u_[j] * R_(i, j);
+    const double* Rj = R + static_cast<std::ptrdiff_t>(j) * ld;
+    u_[j] /= Rj[j];
+    axpy(-u_[j], Rj, u_.data(), j);
   }
+}
+
+void Solver::compute_s(const Problem& p) {
+  const int n = p.n(), m = p.m();
+  gemv(p.C.data(), m, m, 0, n, x_.data(), s_.data());
 }
 
 void Solver::finish(const Problem& p, Status status, int iterations) {
@@ -294,8 +438,8 @@ void Solver::finish(const Problem& p, Status status, int iterations) {
     res.objective = std::numeric_limits<double>::quiet_NaN();
   } else {
     res.x = x_.head(n);
-    w_.head(n).noalias() = p.H * res.x;
-    res.objective = 0.5 * res.x.dot(w_.head(n)) + p.g.dot(res.x);
+    gemv(p.H.data(), n, n, 0, n, x_.data(), w_.data());
+    res.objective = 0.5 * dot(x_.data(), w_.data(), n) + dot(p.g.data(), x_.data(), n);
   }
   const int q = static_cast<int>(W_.size());
   for (int j = 0; j < q; ++j) {
@@ -402,36 +546,41 @@ const Result& Solver::solve(const Problem& p) {
     // choose the most violated constraint (violation scaled by 1/‖c_i‖)
     Active add;
     double worst = 0.0;
-    if (m > 0) s_.head(m).noalias() = p.C * x_.head(n);
-    for (int i = 0; i < m; ++i) {
-      if (in_W_[i]) continue;
-      const double sc = row_scale_[i];
-      if (p.l[i] > -kInf) {
-        const double viol = (p.l[i] - s_[i]) * sc;
-        if (viol > tol * (1.0 + std::abs(p.l[i]) * sc) && viol > worst) {
-          worst = viol;
-          add = {i, 1, false};
+    if (m > 0) compute_s(p);
+    // the scaled violation of each constraint (0 within the threshold), in branch-free passes that
+    // the compiler vectorises; then the largest outside W (the first of equals)
+    {
+      double* cand = scan_.data();
+      const std::int8_t* inw = in_W_.data();
+      const double *l = p.l.data(), *u = p.u.data(), *lb = p.lb.data(), *ub = p.ub.data();
+      const double *sv = s_.data(), *sc = row_scale_.data(), *x = x_.data();
+      // an infinite side has an infinite threshold and never passes
+      for (int i = 0; i < m; ++i) {
+        const double vl = (l[i] - sv[i]) * sc[i], vu = (sv[i] - u[i]) * sc[i];
+        const double tl = tol * (1.0 + std::abs(l[i]) * sc[i]), tu = tol * (1.0 + std::abs(u[i]) * sc[i]);
+        cand[i] = std::max(vl > tl ? vl : 0.0, vu > tu ? vu : 0.0);
+      }
+      for (int j = 0; j < n; ++j) {
+        const double vl = lb[j] - x[j], vu = x[j] - ub[j];
+        const double tl = tol * (1.0 + std::abs(lb[j])), tu = tol * (1.0 + std::abs(ub[j]));
+        cand[m + j] = std::max(vl > tl ? vl : 0.0, vu > tu ? vu : 0.0);
+      }
+      int best = -1;
+      for (int i = 0; i < m + n; ++i) {
+        if (cand[i] > worst && !inw[i]) {
+          worst = cand[i];
+          best = i;
         }
       }
-      if (p.u[i] < kInf) {
-        const double viol = (s_[i] - p.u[i]) * sc;
-        if (viol > tol * (1.0 + std::abs(p.u[i]) * sc) && viol > worst) {
-          worst = viol;
-          add = {i, -1, false};
-        }
-      }
-    }
-    for (int j = 0; j < n; ++j) {
-      if (in_W_[m + j]) continue;
-      const double viol_low = p.lb[j] - x_[j];
-      if (viol_low > tol * (1.0 + std::abs(p.lb[j])) && viol_low > worst) {
-        worst = viol_low;
-        add = {m + j, 1, false};
-      }
-      const double viol_up = x_[j] - p.ub[j];
-      if (viol_up > tol * (1.0 + std::abs(p.ub[j])) && viol_up > worst) {
-        worst = viol_up;
-        add = {m + j, -1, false};
+      if (best >= 0) {
+        // the side: the upper one when its violation is the larger (the lower one on a tie)
+        const bool row = best < m;
+        const double ss = row ? sv[best] : x[best - m], scale = row ? sc[best] : 1.0;
+        const double lo = row ? l[best] : lb[best - m], hi = row ? u[best] : ub[best - m];
+        const double vl = (lo - ss) * scale, vu = (ss - hi) * scale;
+        const double el = vl > tol * (1.0 + std::abs(lo) * scale) ? vl : 0.0;
+        const double eu = vu > tol * (1.0 + std::abs(hi) * scale) ? vu : 0.0;
+        add = {best, eu > el ? -1 : 1, false};
       }
     }
     if (worst == 0.0) {
@@ -448,17 +597,21 @@ const Result& Solver::solve(const Problem& p) {
     const double b_add = rhs(p, add);
 
     // add `add` to W: partial (dual) steps drop blocking members until the full step is possible
+    // (Goldfarb–Idnani, step 2)
     double u_add = 0.0;
     for (;;) {
       compute_d(p, add);
       const int q = static_cast<int>(W_.size());
-      const double d2 = d_.segment(q, n - q).norm();
-      const bool dependent = !(d2 > settings.pivot_tol * d_.head(n).norm());
+      const double d2 = q < n ? reflector(n, q) : 0.0;
+      double d1 = 0.0;
+      for (int i = 0; i < q; ++i) d1 += d_[i] * d_[i];
+      const bool dependent = !(d2 > settings.pivot_tol * std::sqrt(d1 + d2 * d2));
       // r = R⁻¹ d₁
       for (int i = 0; i < q; ++i) r_[i] = d_[i];
       for (int j = q - 1; j >= 0; --j) {
-        r_[j] /= R_(j, j);
-        for (int i = 0; i < j; ++i) r_[i] -= r_[j] * R_(i, j);
+        const double* Rj = R_.data() + static_cast<std::ptrdiff_t>(j) * nmax_;
+        r_[j] /= Rj[j];
+        axpy(-r_[j], Rj, r_.data(), j);
       }
       // t1: the largest dual step that keeps u ≥ 0 on the inequalities of W
       double t1 = kInf;
@@ -471,11 +624,13 @@ const Result& Solver::solve(const Problem& p) {
           block = j;
         }
       }
-      // t2: the primal step that satisfies `add`; z = J₂ d₂
+      // t2: the primal step that satisfies `add`; z = J₂ d₂ (from the reflector's w), nᵀz = ‖d₂‖²
       double t2 = kInf;
       if (!dependent) {
-        z_.head(n).noalias() = J_.topLeftCorner(n, n).rightCols(n - q) * d_.segment(q, n - q);
-        const double zn = normal_dot(p, add, z_.data());
+        const double a = hscale_ * hsigma_;
+        const double* Jq = J_.data() + static_cast<std::ptrdiff_t>(q) * nmax_;
+        for (int i = 0; i < n; ++i) z_[i] = hscale_ * w_[i] + a * Jq[i];
+        const double zn = d2 * d2;
         const double slack = normal_dot(p, add, x_.data()) - b_add;
         if (zn > 0.0) t2 = std::max(0.0, -slack / zn);
       }
@@ -493,7 +648,7 @@ const Result& Solver::solve(const Problem& p) {
       for (int j = 0; j < q; ++j) u_[j] -= t * r_[j];
       u_add += t;
       if (t2 < kInf) {
-        x_.head(n) += t * z_.head(n);
+        axpy(t, z_.data(), x_.data(), n);
         x_fresh = false;
       }
       if (t2 <= t1) {

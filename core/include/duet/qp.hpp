@@ -102,10 +102,12 @@ class Solver {
   double normal_dot(const Problem& p, const Active& a, const double* v) const;  // nᵀv
   double rhs(const Problem& p, const Active& a) const;                           // b
   void compute_d(const Problem& p, const Active& a);                             // d = Jᵀn
-  void add_column(int n);                     // Givens on d, R(:,q) = d[0..q]
+  double reflector(int n, int q);             // Householder vector of d₂, w = J₂v; returns ‖d₂‖
+  void add_column(int n);                     // apply the reflector to J₂, R(:,q) = [d₁; ‖d₂‖]
   void drop(int n, int pos);                  // remove W[pos], re-triangularise R, rotate J
   void readd_working_set(const Problem& p);   // warm start on new H, C
   void primal_dual_from_working_set(const Problem& p);  // x, u on the working set (EQP)
+  void compute_s(const Problem& p);           // s = C x
   void finish(const Problem& p, Status s, int iterations);
 
   Result result_;
@@ -120,6 +122,9 @@ class Solver {
   VectorXd H_seen_, C_seen_;  // the matrices J_ was built from, to detect an unchanged H, C
   VectorXd row_scale_;        // m: 1/‖c_i‖ (1 for a zero row)
   VectorXd x_, s_, d_, z_, r_, u_, v_, w_;  // iterate, C x, Jᵀn, step, R⁻¹d, multipliers, scratch
+  VectorXd hv_;               // the Householder vector of the pending add (scaled)
+  double hbeta_ = 0.0, hscale_ = 1.0, hsigma_ = 0.0;  // its β, scale and ‖d₂‖/scale
+  VectorXd scan_;             // m + n: the scaled violation of each constraint (0 if within tolerance)
   std::vector<Active> W_;            // the working set, capacity n
   std::vector<Active> W_old_;        // scratch for readd_working_set
   std::vector<std::int8_t> in_W_;    // m + n: 1 when the constraint is in W_
