@@ -158,6 +158,19 @@ std::vector<WristSample> read_wrist_csv(const std::string& path) {
     }
     if (col != 8)
       throw InputError(where, "", "expected 8 columns (t, px, py, pz, qw, qx, qy, qz), found " + std::to_string(col));
+    // [NUMERIC] 1 µs apart at least, positions within 1 km: the velocity (b.p − a.p)/h stays finite
+    if (!out.empty() && v[0] > out.back().t && v[0] - out.back().t < 1e-6) {
+      std::ostringstream what;
+      what.precision(12);
+      what << "time step " << v[0] - out.back().t << " s after t = " << out.back().t << " (expected at least 1e-06 s)";
+      throw InputError(where + ":1", "t", what.str());
+    }
+    for (int k = 1; k < 4; ++k)
+      if (std::abs(v[k]) > 1e3) {
+        std::ostringstream what;
+        what << "position " << v[k] << " m (expected |" << kColumns[k] << "| <= 1000 m)";
+        throw InputError(where, kColumns[k], what.str());
+      }
     if (!out.empty() && !(v[0] > out.back().t)) {
       std::ostringstream what;
       what.precision(12);

@@ -48,11 +48,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!std::isfinite(w.t) || !w.p.allFinite() || std::abs(w.q.norm() - 1.0) > 1e-9) broken("a bad row accepted", std::to_string(i));
     if (i > 0 && !(w.t > samples[i - 1].t)) broken("time not increasing", std::to_string(i));
   }
-  duet::ReplayGenerator gen(samples, 0.05, duet::Isometry3d::Identity());
+  // unfiltered (the raw finite differences) and filtered, at the samples and between them
   const double span = samples.back().t - samples.front().t;
-  for (int k = 0; k <= 8; ++k) {
-    const duet::PoseSample s = gen.sample(span * k / 8.0);
-    if (!s.X.matrix().allFinite() || !s.V.allFinite()) broken("a sample that is not finite", std::to_string(k));
+  for (const double filter : {0.0, 0.05}) {
+    duet::ReplayGenerator gen(samples, filter, duet::Isometry3d::Identity());
+    for (std::size_t i = 0; i < samples.size() && i < 64; ++i) {
+      const double t = samples[i].t - samples.front().t;
+      for (const double at : {t, i + 1 < samples.size() ? 0.5 * (t + samples[i + 1].t - samples.front().t) : span}) {
+        const duet::PoseSample s = gen.sample(at);
+        if (!s.X.matrix().allFinite() || !s.V.allFinite()) broken("a sample that is not finite", std::to_string(at));
+      }
+    }
   }
   return 0;
 }
