@@ -10,9 +10,8 @@
 // so H⁻¹ = J Jᵀ, the primal step direction for a new normal n is z = J₂ J₂ᵀ n and the dual one
 // r = R⁻¹ J₁ᵀ n (J₁: first q columns of J, J₂: the rest). J and R are updated when a constraint
 // enters W (one Householder reflection of J₂) or leaves it (Givens rotations), never recomputed
-// within a solve. The kernels are plain loops over contiguous columns (axpy form, or dot products
-// with four accumulators): at n ≈ 20 Eigen's dynamic-size products cost more in dispatch than in
-// arithmetic.
+// within a solve. The kernels work on raw columns (axpy form, dot products with four accumulators,
+// Eigen's gemv on maps), with no dynamic-size temporaries.
 
 #include <algorithm>
 #include <cmath>
@@ -89,33 +88,12 @@ inline void axpy(double alpha, const double* x, double* y, int n) {
   for (int i = 0; i < n; ++i) y[i] += alpha * x[i];
 }
 
-// y = A(:, c0:c1) x(c0:c1), A column-major (leading dimension lda), rows blocked by 8 so that the
-// partial sums stay in registers across the columns
+// y = A(:, c0:c1) x(c0:c1), A column-major (leading dimension lda): Eigen's kernel on maps (no
+// temporaries), faster here than a plain register-blocked loop
 inline void gemv(const double* A, int lda, int rows, int c0, int c1, const double* x, double* y) {
-  int i = 0;
-  for (; i + 8 <= rows; i += 8) {
-    double acc[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    for (int c = c0; c < c1; ++c) {
-      const double* Ac = A + static_cast<std::ptrdiff_t>(c) * lda + i;
-      const double xc = x[c];
-      for (int k = 0; k < 8; ++k) acc[k] += Ac[k] * xc;
-    }
-    for (int k = 0; k < 8; ++k) y[i + k] = acc[k];
-  }
-  for (; i + 4 <= rows; i += 4) {
-    double acc[4] = {0.0, 0.0, 0.0, 0.0};
-    for (int c = c0; c < c1; ++c) {
-      const double* Ac = A + static_cast<std::ptrdiff_t>(c) * lda + i;
-      const double xc = x[c];
-      for (int k = 0; k < 4; ++k) acc[k] += Ac[k] * xc;
-    }
-    for (int k = 0; k < 4; ++k) y[i + k] = acc[k];
-  }
-  for (; i < rows; ++i) {
-    double acc = 0.0;
-    for (int c = c0; c < c1; ++c) acc += A[static_cast<std::ptrdiff_t>(c) * lda + i] * x[c];
-    y[i] = acc;
-  }
+  using Stride = Eigen::OuterStride<>;
+  const Eigen::Map<const MatrixXd, 0, Stride> Am(A + static_cast<std::ptrdiff_t>(c0) * lda, rows, c1 - c0, Stride(lda));
+  Eigen::Map<VectorXd>(y, rows).noalias() = Am * Eigen::Map<const VectorXd>(x + c0, c1 - c0);
 }
 
 // y = Aᵀx for the n×n column-major A: four columns at a time share the loads of x
