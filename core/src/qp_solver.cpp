@@ -164,11 +164,13 @@ bool Solver::validate(const Problem& p, bool check_matrices) const {
   if (!all_finite(p.g.data(), n)) return false;
   if (check_matrices && (!all_finite(p.H.data(), p.H.size()) || !all_finite(p.C.data(), p.C.size()))) return false;
   // l ≤ u (false for a NaN), l < +∞, u > -∞, and the same for the bounds
-  int bad = 0;
-  const double *l = p.l.data(), *u = p.u.data(), *lb = p.lb.data(), *ub = p.ub.data();
-  for (int i = 0; i < m; ++i) bad |= !(l[i] <= u[i]) | (l[i] == kInf) | (u[i] == -kInf);
-  for (int j = 0; j < n; ++j) bad |= !(lb[j] <= ub[j]) | (lb[j] == kInf) | (ub[j] == -kInf);
-  return bad == 0;
+  for (int i = 0; i < m; ++i) {
+    if (!(p.l[i] <= p.u[i]) || p.l[i] == kInf || p.u[i] == -kInf) return false;
+  }
+  for (int j = 0; j < n; ++j) {
+    if (!(p.lb[j] <= p.ub[j]) || p.lb[j] == kInf || p.ub[j] == -kInf) return false;
+  }
+  return true;
 }
 
 // H = L Lᵀ (L lower triangular, kept in R_ as scratch; left-looking, in axpy form over L's columns),
