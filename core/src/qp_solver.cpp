@@ -22,8 +22,8 @@
 namespace duet::qp {
 namespace {
 
-// [NUMERIC] after this many Givens updates on the same J, the next solve rebuilds it from H (the
-// orthogonality of Q degrades by about one rounding error per rotation)
+// [NUMERIC] after this many updates (reflections, rotations) of the same J, the next solve rebuilds
+// it from H (the orthogonality of Q degrades by about one rounding error per update)
 constexpr int kRefactorAfterUpdates = 20000;
 
 // A Givens rotation [c s; -s c] that maps (a, b) to (h, 0).
