@@ -141,17 +141,20 @@ std::vector<WristSample> read_wrist_csv(const std::string& path) {
       const auto first = cell.find_first_not_of(" \t");
       const auto last = cell.find_last_not_of(" \t");
       cell = first == std::string::npos ? "" : cell.substr(first, last - first + 1);
-      const std::string at = where + ":" + std::to_string(pos + 1 + (first == std::string::npos ? 0 : first));
+      // the place is path:line and the column's name; the character column goes into the text
+      const std::string column = "column " + std::to_string(pos + 1 + (first == std::string::npos ? 0 : first));
       if (col >= 8) {
         const std::size_t cells = 1 + static_cast<std::size_t>(std::count(line.begin(), line.end(), ','));
-        throw InputError(at, "", "expected 8 columns (t, px, py, pz, qw, qx, qy, qz), found " + std::to_string(cells));
+        throw InputError(where, "", "expected 8 columns (t, px, py, pz, qw, qx, qy, qz), found " + std::to_string(cells) +
+                                        " (the 9th at " + column + ")");
       }
       double x = 0.0;
       const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), x);
       if (cell.empty() || ec != std::errc() || ptr != cell.data() + cell.size())
-        throw InputError(at, kColumns[col], (cell.empty() ? std::string("empty cell") : "'" + cell + "' is not a number") +
-                                                " (expected a finite number)");
-      if (!std::isfinite(x)) throw InputError(at, kColumns[col], "'" + cell + "' is not finite (expected a finite number)");
+        throw InputError(where, kColumns[col], (cell.empty() ? std::string("empty cell") : "'" + cell + "' is not a number") +
+                                                   " at " + column + " (expected a finite number)");
+      if (!std::isfinite(x))
+        throw InputError(where, kColumns[col], "'" + cell + "' at " + column + " is not finite (expected a finite number)");
       v[col++] = x;
       if (end == std::string::npos) break;
       pos = end + 1;
@@ -163,7 +166,7 @@ std::vector<WristSample> read_wrist_csv(const std::string& path) {
       std::ostringstream what;
       what.precision(12);
       what << "time step " << v[0] - out.back().t << " s after t = " << out.back().t << " (expected at least 1e-06 s)";
-      throw InputError(where + ":1", "t", what.str());
+      throw InputError(where, "t", what.str());
     }
     for (int k = 1; k < 4; ++k)
       if (std::abs(v[k]) > 1e3) {
@@ -175,10 +178,10 @@ std::vector<WristSample> read_wrist_csv(const std::string& path) {
       std::ostringstream what;
       what.precision(12);
       what << "time must increase strictly: t = " << v[0] << " after t = " << out.back().t << " on the row before";
-      throw InputError(where + ":1", "t", what.str());
+      throw InputError(where, "t", what.str());
     }
     Quaterniond q(v[4], v[5], v[6], v[7]);
-    if (!(q.norm() >= 1e-9)) throw InputError(where, "", "the quaternion (qw, qx, qy, qz) is zero (expected a unit quaternion)");
+    if (!(q.norm() >= 1e-9)) throw InputError(where, "", "the quaternion is zero (qw = qx = qy = qz = 0; expected a unit quaternion)");
     q.normalize();
     out.push_back({v[0], Vector3d(v[1], v[2], v[3]), q});
   }
