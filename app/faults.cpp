@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "duet/actuator.hpp"
@@ -67,7 +68,11 @@ FaultSpec read_faults(const YamlReader& r, const YAML::Node& node, const std::ve
   // an event that starts after the run's end would silently never happen
   const auto start = [&](const YAML::Node& m, const std::string& p) {
     const double t = r.number(m, p, "start", 0.0, 0.0, 1e6);
-    if (t >= duration) r.fail(m["start"], p + ".start", "starts after the run's end (duration " + std::to_string(duration) + " s)");
+    if (t >= duration) {
+      char end[64];
+      std::snprintf(end, sizeof end, "starts after the run's end (duration %g s)", duration);
+      r.fail(m["start"], p + ".start", end);
+    }
     return t;
   };
   const std::string path = "faults";

@@ -1,6 +1,7 @@
 #include "scenario.hpp"
 
 #include "object_spec.hpp"
+#include "duet/pose_generator.hpp"
 #include "paths.hpp"
 #include "robot_setup.hpp"
 
@@ -80,6 +81,7 @@ GeneratorSpec read_generator(const YamlReader& r, const YAML::Node& n, const std
     if (f.is_relative()) f = base_dir / f;
     if (!std::filesystem::exists(f)) r.fail(n["file"], YamlReader::join(path, "file"), "no such file: " + f.string());
     g.file = f.string();
+    read_wrist_csv(g.file);  // a bad CSV is bad input: refused here, before any results folder exists
     g.filter_time_constant = r.number(n, path, "filter_time_constant", 0.05, 0.0, 10.0);
     g.scale = r.vector<3>(n, path, "scale", Vector3d::Ones(), -10.0, 10.0);
     g.at = read_pose_ref(r, n, path, "at", PoseRef::Kind::Home);
@@ -326,9 +328,14 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     only.primary.type = root["trajectory"] ? GeneratorSpec::Type::Trajectory : GeneratorSpec::Type::Hold;
     s.phases.push_back(only);
   }
-  for (PhaseSpec& ph : s.phases) {
-    if (ph.primary.type == GeneratorSpec::Type::Trajectory && !root["trajectory"])
+  for (std::size_t i = 0; i < s.phases.size(); ++i) {
+    PhaseSpec& ph = s.phases[i];
+    if (ph.primary.type == GeneratorSpec::Type::Trajectory && !root["trajectory"]) {
+      const std::string p = "phases." + std::to_string(i) + ".primary";
+      if (root["phases"] && root["phases"][i]["primary"])
+        r.fail(root["phases"][i]["primary"], p, "follows 'trajectory', but the scenario defines none");
       r.fail(root, "trajectory", "phase '" + ph.name + "' follows 'trajectory', but the scenario defines none");
+    }
     if (ph.primary.type == GeneratorSpec::Type::MinJerk && ph.primary.duration <= 0.0) {
       if (ph.duration <= 0.0) r.fail(root["phases"], "phases", "min_jerk in the last phase needs its own 'duration'");
       ph.primary.duration = ph.duration;
@@ -341,6 +348,15 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   s.phases.back().duration = s.duration - s.phases.back().start;
 
   if (const YAML::Node o = root["object"]) s.object = read_object_spec(r, o, "object");
+  if (s.object.type == "none" && root["phases"]) {
+    for (std::size_t i = 0; i < s.phases.size(); ++i) {
+      for (const char* key : {"grasp", "measure"}) {
+        const YAML::Node n = root["phases"][i][key];
+        if (n && !(n.IsScalar() && n.Scalar() == "false"))
+          r.fail(n, "phases." + std::to_string(i) + "." + key, "the scenario has no object (object.type is none)");
+      }
+    }
+  }
   if (const YAML::Node f = root["faults"]) s.faults = read_faults(r, f, qp_joint_names(), s.duration);
 
   if (const YAML::Node l = root["log"]) {

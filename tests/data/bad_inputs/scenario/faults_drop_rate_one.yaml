@@ -1,0 +1,2 @@
+duration: 5
+faults: {drop_rate: 1.0}

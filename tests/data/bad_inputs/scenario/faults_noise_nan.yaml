@@ -1,0 +1,3 @@
+duration: 5
+faults:
+  noise: {position: {arm: .nan}}

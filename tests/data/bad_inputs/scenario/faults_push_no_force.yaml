@@ -1,0 +1,3 @@
+duration: 5
+faults:
+  push: [{hand: left, start: 1}]

@@ -1,0 +1,3 @@
+duration: 5
+faults:
+  lag: 2

@@ -1,0 +1,3 @@
+duration: 5
+faults:
+  weak_actuator: {joints: [r_knee], scale: 0.5}
