@@ -180,9 +180,12 @@ std::vector<WristSample> read_wrist_csv(const std::string& path) {
       what << "time must increase strictly: t = " << v[0] << " after t = " << out.back().t << " on the row before";
       throw InputError(where, "t", what.str());
     }
-    Quaterniond q(v[4], v[5], v[6], v[7]);
-    if (!(q.norm() >= 1e-9)) throw InputError(where, "", "the quaternion is zero (qw = qx = qy = qz = 0; expected a unit quaternion)");
-    q.normalize();
+    // stableNorm: |q|² of a component near 1e308 overflows, and q / inf would be a zero quaternion
+    Eigen::Vector4d c(v[4], v[5], v[6], v[7]);
+    const double norm = c.stableNorm();
+    if (!(norm >= 1e-9)) throw InputError(where, "", "the quaternion is zero (qw = qx = qy = qz = 0; expected a unit quaternion)");
+    c /= norm;
+    const Quaterniond q(c[0], c[1], c[2], c[3]);
     out.push_back({v[0], Vector3d(v[1], v[2], v[3]), q});
   }
   if (out.size() < 2)
