@@ -644,6 +644,27 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   return result;
 }
 
+const std::vector<std::string>& summary_metrics() {
+  // kept next to the writer above; test SummaryMetrics.EveryNameIsInARunsSummary runs a scenario
+  // with an object and faults and finds each of them
+  static const std::vector<std::string> names{
+      "duration_s", "cycles", "wall_s", "realtime_factor", "tolerance",
+      "relative_error.reference.max_abs", "relative_error.plant.max_abs",
+      "samples_outside_band.reference", "samples_outside_band.plant",
+      "qp.solve_us.median", "qp.solve_us.p99", "qp.solve_us.max", "qp.cycle_us.median", "qp.cycle_us.p99",
+      "qp.cycle_us.max", "qp.infeasible_cycles", "qp.relaxed_cycles", "qp.held_cycles", "qp.max_iterations",
+      "tracking.primary_rms_position", "joint_limits.max_violation_reference", "joint_limits.max_violation_plant",
+      "stabilizer.saturated_cycles", "resources.peak_rss_mb", "interrupted",
+      "faults.latency_cycles", "faults.dropped_packets", "faults.nonfinite_readings", "faults.safe_hold_cycles",
+      "faults.skipped_cycles", "faults.weak_actuator_clamped_cycles", "faults.push_cycles",
+      "faults.pushes_recovered", "faults.push_max_excursion", "faults.push_max_recovery_time",
+      "object.torn", "object.tear_time", "object.tear_tension", "object.dropped", "object.drop_time",
+      "object.slack_cycles", "object.max_displacement", "object.force.commanded", "object.force.measured.median",
+      "object.force.measured.min", "object.force.measured.max", "object.force.relative_error.median",
+      "object.force.relative_error.min", "object.force.relative_error.max", "object.force.relative_error.max_abs"};
+  return names;
+}
+
 bool evaluate_expectations(const Scenario& s, json& summary) {
   const auto lookup = [&](const std::string& path) -> const json* {
     const json* node = &summary;

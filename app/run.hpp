@@ -53,6 +53,10 @@ struct RunResult {
 // summary and the exit code.
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options);
 
+// The figures of summary.json an expect: line can name (numbers, booleans or lists of numbers; the
+// object.* figures exist with an object, faults.* with faults). load_scenario refuses other names.
+const std::vector<std::string>& summary_metrics();
+
 // Evaluates the scenario's expect: lines against a summary; writes summary["verdict"] and returns
 // true when every line holds.
 bool evaluate_expectations(const Scenario& scenario, nlohmann::json& summary);

@@ -4,7 +4,9 @@
 #include "duet/pose_generator.hpp"
 #include "paths.hpp"
 #include "robot_setup.hpp"
+#include "run.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -143,6 +145,17 @@ Expectation read_expectation(const YamlReader& r, const YAML::Node& n, const std
     const std::size_t plus = rhs.find('+');
     e.rhs_name = trim(rhs.substr(0, plus));
     if (plus != std::string::npos) e.rhs_values = parse_values(trim(rhs.substr(plus + 1)));
+  }
+  // both names must be figures of summary.json: a typo would otherwise only show after the run
+  for (const std::string* name : {&e.metric, &e.rhs_name}) {
+    if (name->empty()) continue;
+    const std::vector<std::string>& known = summary_metrics();
+    if (std::find(known.begin(), known.end(), *name) != known.end()) continue;
+    const std::string group = name->substr(0, name->find('.'));
+    std::string near;
+    for (const std::string& k : known)
+      if (k.substr(0, k.find('.')) == group) near += (near.empty() ? "" : ", ") + k;
+    r.fail(n, path, "no figure '" + *name + "' in summary.json" + (near.empty() ? " (docs/scenarios.md lists them)" : "; under '" + group + "': " + near));
   }
   return e;
 }
