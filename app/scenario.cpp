@@ -15,7 +15,6 @@
 namespace duet::app {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDeg = M_PI / 180.0;
 
 PoseRef read_pose_ref(const YamlReader& r, const YAML::Node& parent, const std::string& path, const char* key,
