@@ -665,19 +665,21 @@ const std::vector<std::string>& summary_metrics() {
   return names;
 }
 
+const json* find_figure(const json& summary, const std::string& path) {
+  const json* node = &summary;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = path.find('.', start);
+    const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (!node->is_object() || !node->contains(key)) return nullptr;
+    node = &(*node)[key];
+    if (dot == std::string::npos) return node;
+    start = dot + 1;
+  }
+}
+
 bool evaluate_expectations(const Scenario& s, json& summary) {
-  const auto lookup = [&](const std::string& path) -> const json* {
-    const json* node = &summary;
-    std::size_t start = 0;
-    while (true) {
-      const std::size_t dot = path.find('.', start);
-      const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-      if (!node->is_object() || !node->contains(key)) return nullptr;
-      node = &(*node)[key];
-      if (dot == std::string::npos) return node;
-      start = dot + 1;
-    }
-  };
+  const auto lookup = [&](const std::string& path) { return find_figure(summary, path); };
   const auto as_values = [](const json& j, std::vector<double>& out) {
     out.clear();
     if (j.is_number() || j.is_boolean()) out.push_back(j.is_boolean() ? (j.get<bool>() ? 1.0 : 0.0) : j.get<double>());

@@ -56,6 +56,8 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options);
 // The figures of summary.json an expect: line can name (numbers, booleans or lists of numbers; the
 // object.* figures exist with an object, faults.* with faults). load_scenario refuses other names.
 const std::vector<std::string>& summary_metrics();
+// The node at a dotted path of a summary ("qp.solve_us.median"), or nullptr.
+const nlohmann::json* find_figure(const nlohmann::json& summary, const std::string& path);
 
 // Evaluates the scenario's expect: lines against a summary; writes summary["verdict"] and returns
 // true when every line holds.

@@ -286,8 +286,8 @@ void BimanualIK::build_constraints() {
   }
 }
 
-const CycleReport& BimanualIK::step(const HandTargets& desired) {
-  const auto t_start = Clock::now();
+// the report's start-of-cycle part: the reference relative pose and its band, nothing solved yet
+CycleReport& BimanualIK::begin_report() {
   CycleReport& r = report_;
   r.d = d_;
   r.d_low = d_low();
@@ -296,6 +296,12 @@ const CycleReport& BimanualIK::step(const HandTargets& desired) {
   r.iterations = 0;
   r.max_slack = 0.0;
   r.relaxed_status = qp::Status::Invalid;
+  return r;
+}
+
+const CycleReport& BimanualIK::step(const HandTargets& desired) {
+  const auto t_start = Clock::now();
+  CycleReport& r = begin_report();
 
   build_objective(desired);
   build_constraints();
@@ -351,16 +357,10 @@ const CycleReport& BimanualIK::step(const HandTargets& desired) {
 
 const CycleReport& BimanualIK::hold() {
   const auto t_start = Clock::now();
-  CycleReport& r = report_;
-  r.d = d_;
-  r.d_low = d_low();
-  r.d_high = d_high();
-  r.margin = margin();
+  CycleReport& r = begin_report();
   r.status = qp::Status::Invalid;
-  r.relaxed_status = qp::Status::Invalid;
   r.outcome = CycleOutcome::Held;
-  r.iterations = r.active_rows = r.active_bounds = r.lookahead_conflicts = 0;
-  r.max_slack = 0.0;
+  r.active_rows = r.active_bounds = r.lookahead_conflicts = 0;
   r.solve_time_us = 0.0;
   qdd_ref_ = -settings_.hold_damping * qd_ref_;  // the solver's working set is kept for the next cycle
   integrate();

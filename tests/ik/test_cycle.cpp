@@ -3,6 +3,7 @@
 #define EIGEN_RUNTIME_NO_MALLOC  // every TU of test_ik agrees on Eigen's allocation check
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <numbers>
@@ -164,6 +165,33 @@ TEST(Cycle, NaNTargetIsHeldNeverEmitted) {
   // hold: q̈ = −hold_damping q̇_ref
   EXPECT_LT((ik.qdd_ref() + IKSettings{}.hold_damping * qd_before).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_EQ(ik.step(circle(X_home, 0.101, 0.1)).outcome, CycleOutcome::Solved);
+}
+
+TEST(Cycle, HoldDeceleratesWithoutASolveAndSolvingResumes) {
+  // the reaction to a blind sensor (docs/faults.md): q̈ = −c q̇_ref, integrated like any cycle
+  const RobotModel& m = duet_model();
+  BimanualIK ik(m, IKSettings{});
+  ik.reset(test::home_q());
+  const Isometry3d X_home = ik.X_ref_primary();
+  for (int k = 0; k < 100; ++k) ik.step(circle(X_home, k * 1e-3, 0.1));
+  const double c = IKSettings{}.hold_damping, dt = IKSettings{}.dt;
+  const VectorXd q0 = ik.q_ref(), qd0 = ik.qd_ref();
+  ASSERT_GT(qd0.norm(), 1e-3);
+  g_allocations = 0;
+  g_counting = true;
+  const CycleReport& r = ik.hold();
+  g_counting = false;
+  if (DUET_COUNT_MALLOC) {
+    EXPECT_EQ(g_allocations.load(), 0);
+  }
+  EXPECT_EQ(r.outcome, CycleOutcome::Held);
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_LT((ik.qdd_ref() + c * qd0).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((ik.q_ref() - (q0 + dt * qd0 - 0.5 * dt * dt * c * qd0)).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((ik.qd_ref() - (1.0 - c * dt) * qd0).cwiseAbs().maxCoeff(), 1e-15);
+  for (int k = 0; k < 9; ++k) ik.hold();  // ten cycles: the speed falls by (1 − c Δt)^10
+  EXPECT_NEAR(ik.qd_ref().norm(), std::pow(1.0 - c * dt, 10) * qd0.norm(), 1e-12);
+  EXPECT_EQ(ik.step(circle(X_home, 0.110, 0.1)).outcome, CycleOutcome::Solved);
 }
 
 TEST(Cycle, LookaheadChangesNothingFarFromBounds) {

@@ -14,19 +14,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const nlohmann::json* find(const nlohmann::json& j, const std::string& path) {
-  const nlohmann::json* node = &j;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t dot = path.find('.', start);
-    const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (!node->is_object() || !node->contains(key)) return nullptr;
-    node = &(*node)[key];
-    if (dot == std::string::npos) return node;
-    start = dot + 1;
-  }
-}
-
 TEST(SummaryMetrics, EveryNameIsInARunsSummary) {
   const Scenario s = load_scenario(DUET_SOURCE_DIR "/scenarios/e2_press_constrained.yaml",
                                    {"faults.push={hand: right, force: [0, 0, 2], start: 5, duration: 0.1}",
@@ -37,7 +24,7 @@ TEST(SummaryMetrics, EveryNameIsInARunsSummary) {
   fs::remove_all(opt.out_dir);
   const RunResult r = run_scenario(s, opt);
   ASSERT_LE(r.exit_code, 1) << r.summary.dump(2);
-  for (const std::string& name : summary_metrics()) EXPECT_NE(find(r.summary, name), nullptr) << name;
+  for (const std::string& name : summary_metrics()) EXPECT_NE(find_figure(r.summary, name), nullptr) << name;
   // and the other way round, for the groups an expect: line uses most: nothing left out
   for (const char* group : {"qp", "faults", "joint_limits", "samples_outside_band"})
     for (const auto& [key, value] : r.summary[group].items())

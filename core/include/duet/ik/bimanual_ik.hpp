@@ -175,6 +175,7 @@ class BimanualIK {
   void apply_settings();
   void update_relative_pose();  // FK of the reference → kin_, d_, X_ref_*
   void integrate();             // one step of q̈_ref: q_ref, q̇_ref, then update_relative_pose()
+  CycleReport& begin_report();  // report_ with the cycle's start: d, band, margin; counters zeroed
   void build_objective(const HandTargets& desired);
   void build_constraints();
   bool finite_qdd() const;
