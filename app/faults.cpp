@@ -318,11 +318,12 @@ void PushMonitor::sample(double t, double error_right, double error_left) {
     }
     if (t < end) continue;
     // recovered: back under the baseline + 1 mm and staying there for 0.1 s
+    double& since = below_since_[i];
     if (e <= f.baseline + 1e-3) {
-      if (f.below_since < 0.0) f.below_since = t;
-      if (t - f.below_since >= 0.1) f.recovery_time = f.below_since - end;
+      if (since < 0.0) since = t;
+      if (t - since >= 0.1) f.recovery_time = since - end;
     } else {
-      f.below_since = -1.0;
+      since = -1.0;
     }
   }
 }

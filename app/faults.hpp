@@ -132,7 +132,8 @@ class PushFaults {
 // Excursion and recovery of the pushed hand: ‖p_plant − p_ref‖ of that hand around each push.
 class PushMonitor {
  public:
-  explicit PushMonitor(const FaultSpec& spec) : spec_(spec), figures_(spec.pushes.size()) {}
+  explicit PushMonitor(const FaultSpec& spec)
+      : spec_(spec), figures_(spec.pushes.size()), below_since_(spec.pushes.size(), -1.0) {}
   // t is the time of the sample (after the step); errors per hand, m
   void sample(double t, double error_right, double error_left);
   struct Figures {
@@ -140,13 +141,13 @@ class PushMonitor {
     double excursion = 0.0;  // max error from the push's start until recovery
     double excursion_time = 0.0;
     std::optional<double> recovery_time;  // s after the push's end: error back under baseline + 1 mm for 0.1 s
-    double below_since = -1.0;
   };
   const std::vector<Figures>& figures() const { return figures_; }
 
  private:
   const FaultSpec& spec_;
   std::vector<Figures> figures_;
+  std::vector<double> below_since_;  // per push: since when the error is back under its threshold (< 0: not)
 };
 
 // true when t falls in a burst / skip window of cycle k (k counts control cycles from 0)

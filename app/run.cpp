@@ -266,11 +266,11 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   VectorXd q(n), qd(n), tau(n), q_true(n), qd_true(n), q_good(n), qd_good(n);
 
   // ---- faults (docs/faults.md): the sensor path, weaker actuators, pushes; counters
-  const FaultSpec& fs_ = s.faults;
-  SensorChannel sensors(fs_, robot.qp_joints, s.seed, s.dt);
-  ActuatorFaults actuators(fs_, robot.qp_joints, robot.model.tau_max(), robot.model.qd_max(), ik.settings().tn_knee);
-  PushFaults pushes(fs_, robot.plant);
-  PushMonitor push_monitor(fs_);
+  const FaultSpec& faults = s.faults;
+  SensorChannel sensors(faults, robot.qp_joints, s.seed, s.dt);
+  ActuatorFaults actuators(faults, robot.qp_joints, robot.model.tau_max(), robot.model.qd_max(), ik.settings().tn_knee);
+  PushFaults pushes(faults, robot.plant);
+  PushMonitor push_monitor(faults);
   std::int64_t dropped_packets = 0, nonfinite_readings = 0, safe_hold_cycles = 0, skipped_cycles = 0;
   std::int64_t weak_clamped_cycles = 0, push_cycles = 0;
   robot.plant.read_q(robot.qp_set, q_good);  // the last finite reading: at power-on, the start state
@@ -379,7 +379,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
 
     // a skipped cycle: no controller at all, the plant keeps the last torque (zero-order hold)
     bool skipped = false;
-    for (const SkippedCycles& w : fs_.skips) skipped = skipped || in_window(w.start, w.cycles, k, s.dt);
+    for (const SkippedCycles& w : faults.skips) skipped = skipped || in_window(w.start, w.cycles, k, s.dt);
     unsigned fault = skipped ? kFaultSkipped : 0u;
     Reaction reaction = Reaction::none;
     if (!skipped) {
@@ -563,9 +563,9 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   sm["joint_limits"]["max_violation_reference"] = std::max(0.0, max_q_violation_ref);
   sm["joint_limits"]["max_violation_plant"] = std::max(0.0, max_q_violation_plant);
   sm["stabilizer"]["saturated_cycles"] = saturated_cycles;
-  if (fs_.any()) {
+  if (faults.any()) {
     json& fj = sm["faults"];
-    fj["latency_cycles"] = fs_.latency;
+    fj["latency_cycles"] = faults.latency;
     fj["dropped_packets"] = dropped_packets;
     fj["nonfinite_readings"] = nonfinite_readings;
     fj["safe_hold_cycles"] = safe_hold_cycles;
@@ -575,8 +575,8 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     json pj = json::array();
     int recovered = 0;
     double max_excursion = 0.0, max_recovery = 0.0;
-    for (std::size_t i = 0; i < fs_.pushes.size(); ++i) {
-      const Push& u = fs_.pushes[i];
+    for (std::size_t i = 0; i < faults.pushes.size(); ++i) {
+      const Push& u = faults.pushes[i];
       const PushMonitor::Figures& f = push_monitor.figures()[i];
       pj.push_back({{"hand", u.hand == sim::Hand::right ? "right" : "left"},
                     {"force", u.force.norm()},
