@@ -26,6 +26,15 @@ namespace {
 // it from H (the orthogonality of Q degrades by about one rounding error per update)
 constexpr int kRefactorAfterUpdates = 20000;
 
+// n rounded up to a multiple of 4: the leading dimension of J and R
+constexpr int pad4(int n) { return (n + 3) & ~3; }
+
+// the length of a loop over J's rows or columns: NP in a solve instantiated for it, else np
+template <int NP>
+constexpr int len(int np) {
+  return NP > 0 ? NP : np;
+}
+
 // A Givens rotation [c s; -s c] that maps (a, b) to (h, 0).
 struct Givens {
   double c = 1.0, s = 0.0, h = 0.0;
@@ -45,15 +54,16 @@ inline Givens givens(double a, double b) {
   return G;
 }
 
-// columns a, b of J (length n) <- (c·a + s·b, -s·a + c·b): J' = J G keeps J Jᵀ = H⁻¹
-inline void rotate_columns(double* a, double* b, int n, const Givens& G) {
+// columns a, b of J (length np) <- (c·a + s·b, -s·a + c·b): J' = J G keeps J Jᵀ = H⁻¹
+template <int NP>
+inline void rotate_columns(double* a, double* b, int np, const Givens& G) {
+  const int n = len<NP>(np);
   for (int i = 0; i < n; ++i) {
     const double ai = a[i], bi = b[i];
     a[i] = G.c * ai + G.s * bi;
     b[i] = G.c * bi - G.s * ai;
   }
 }
-
 
 // no NaN and no ±∞ in a[0..n) (one vectorisable pass, no early exit)
 inline bool all_finite(const double* a, std::ptrdiff_t n) {
@@ -88,22 +98,38 @@ inline void axpy(double alpha, const double* x, double* y, int n) {
   for (int i = 0; i < n; ++i) y[i] += alpha * x[i];
 }
 
-// y = A(:, c0:c1) x(c0:c1), A column-major (leading dimension lda): Eigen's kernel on maps (no
-// temporaries), faster here than a plain register-blocked loop
+// y = A(:, c0:c1) x(c0:c1) for a column-major A with `rows` rows (a multiple of 4 when NP > 0) and
+// leading dimension lda: four columns per pass over y
+template <int NP>
 inline void gemv(const double* A, int lda, int rows, int c0, int c1, const double* x, double* y) {
-  using Stride = Eigen::OuterStride<>;
-  const Eigen::Map<const MatrixXd, 0, Stride> Am(A + static_cast<std::ptrdiff_t>(c0) * lda, rows, c1 - c0, Stride(lda));
-  Eigen::Map<VectorXd>(y, rows).noalias() = Am * Eigen::Map<const VectorXd>(x + c0, c1 - c0);
-}
-
-// y = Aᵀx for the n×n column-major A: four columns at a time share the loads of x
-inline void gemv_t(const double* A, int lda, int n, const double* x, double* y) {
-  int c = 0;
-  for (; c + 4 <= n; c += 4) {
+  const int r = len<NP>(rows);
+  for (int i = 0; i < r; ++i) y[i] = 0.0;
+  int c = c0;
+  for (; c + 4 <= c1; c += 4) {
     const double* A0 = A + static_cast<std::ptrdiff_t>(c) * lda;
     const double* A1 = A0 + lda;
     const double* A2 = A1 + lda;
     const double* A3 = A2 + lda;
+    const double x0 = x[c], x1 = x[c + 1], x2 = x[c + 2], x3 = x[c + 3];
+    for (int i = 0; i < r; ++i) y[i] += (x0 * A0[i] + x1 * A1[i]) + (x2 * A2[i] + x3 * A3[i]);
+  }
+  for (; c < c1; ++c) {
+    const double* Ac = A + static_cast<std::ptrdiff_t>(c) * lda;
+    const double xc = x[c];
+    for (int i = 0; i < r; ++i) y[i] += xc * Ac[i];
+  }
+}
+
+// y = Aᵀx for the np×np column-major A (leading dimension np): four columns at a time share the
+// loads of x
+template <int NP>
+inline void gemv_t(const double* A, int np, const double* x, double* y) {
+  const int n = len<NP>(np);
+  for (int c = 0; c < n; c += 4) {
+    const double* A0 = A + static_cast<std::ptrdiff_t>(c) * n;
+    const double* A1 = A0 + n;
+    const double* A2 = A1 + n;
+    const double* A3 = A2 + n;
     double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
     for (int i = 0; i < n; ++i) {
       const double xi = x[i];
@@ -117,7 +143,15 @@ inline void gemv_t(const double* A, int lda, int n, const double* x, double* y) 
     y[c + 2] = s2;
     y[c + 3] = s3;
   }
-  for (; c < n; ++c) y[c] = dot(A + static_cast<std::ptrdiff_t>(c) * lda, x, n);
+}
+
+// r = R⁻¹ r for the q×q upper triangular R (leading dimension ld, 1/diagonal in rinv), in place
+inline void back_substitute(const double* R, int ld, const double* rinv, int q, double* r) {
+  for (int j = q - 1; j >= 0; --j) {
+    const double* Rj = R + static_cast<std::ptrdiff_t>(j) * ld;
+    r[j] *= rinv[j];
+    axpy(-r[j], Rj, r, j);
+  }
 }
 
 }  // namespace
@@ -126,33 +160,38 @@ void Solver::resize(int n, int m) {
   if (n <= nmax_ && m <= mmax_) return;
   nmax_ = std::max(nmax_, n);
   mmax_ = std::max(mmax_, m);
-  J_.resize(nmax_, nmax_);
-  R_.resize(nmax_, nmax_);
+  const int npmax = std::max(pad4(nmax_), 4);
+  J_.setZero(static_cast<Eigen::Index>(npmax) * npmax);
+  R_.setZero(static_cast<Eigen::Index>(npmax) * npmax);
+  rinv_.setZero(npmax);
   H_seen_.resize(static_cast<Eigen::Index>(nmax_) * nmax_);
   C_seen_.resize(static_cast<Eigen::Index>(mmax_) * nmax_);
   row_scale_.resize(mmax_);
-  x_.resize(nmax_);
+  x_.setZero(npmax);
   s_.resize(mmax_);
-  d_.resize(nmax_);
-  z_.resize(nmax_);
-  r_.resize(nmax_);
-  u_.resize(nmax_ + 1);
-  v_.resize(nmax_);
-  w_.resize(std::max(nmax_, 1));
-  hv_.resize(std::max(nmax_, 1));
+  d_.setZero(npmax);
+  z_.setZero(npmax);
+  r_.setZero(npmax);
+  u_.setZero(npmax + 1);
+  v_.setZero(npmax);
+  w_.setZero(npmax);
+  g_.setZero(npmax);
+  hv_.setZero(npmax);
   scan_.resize(mmax_ + nmax_);
   W_.reserve(nmax_);
   W_old_.reserve(nmax_);
-  in_W_.assign(mmax_ + nmax_, 0);
+  lo_.resize(mmax_ + nmax_);
+  hi_.resize(mmax_ + nmax_);
+  free_.setOnes(mmax_ + nmax_);
   result_.active.reserve(nmax_);
-  W_.clear();  // in_W_ was cleared by assign
+  W_.clear();  // free_ was set to 1 above
   factor_valid_ = false;
   keep_working_set_ = false;
   n_ = m_ = -1;
 }
 
 void Solver::reset() {
-  for (const Active& a : W_) in_W_[a.k] = 0;
+  for (const Active& a : W_) free_[a.k] = 1.0;
   W_.clear();
   keep_working_set_ = false;
 }
@@ -173,22 +212,34 @@ bool Solver::validate(const Problem& p, bool check_matrices) const {
   return true;
 }
 
-// H = L Lᵀ (L lower triangular, kept in R_ as scratch; left-looking, in axpy form over L's columns),
-// then J = L⁻ᵀ, upper triangular (Goldfarb–Idnani's starting J for the empty working set).
+// H = L Lᵀ (L lower triangular, kept in R_ as scratch; left-looking, four columns of L per pass),
+// then J = L⁻ᵀ, upper triangular (Goldfarb–Idnani's starting J for the empty working set), in the
+// np×np layout with zero padding.
+template <int NP>
 bool Solver::factorize(const Problem& p) {
   const int n = p.n();
-  const int ld = nmax_;
+  const int np = len<NP>(pad4(n));
+  np_ = np;
   double* L = R_.data();
   double* J = J_.data();
   double hmax = 0.0;
   for (int j = 0; j < n; ++j) hmax = std::max(hmax, std::abs(p.H(j, j)));
   for (int j = 0; j < n; ++j) {
-    double* Lj = L + static_cast<std::ptrdiff_t>(j) * ld;
+    double* Lj = L + static_cast<std::ptrdiff_t>(j) * np;
     const double* Hj = p.H.data() + static_cast<std::ptrdiff_t>(j) * n;
     for (int i = j; i < n; ++i) Lj[i] = Hj[i];
     // L(j:, j) = H(j:, j) - Σ_k L(j, k) L(j:, k)   (left-looking)
-    for (int k = 0; k < j; ++k) {
-      const double* Lk = L + static_cast<std::ptrdiff_t>(k) * ld;
+    int k = 0;
+    for (; k + 4 <= j; k += 4) {
+      const double* L0 = L + static_cast<std::ptrdiff_t>(k) * np;
+      const double* L1 = L0 + np;
+      const double* L2 = L1 + np;
+      const double* L3 = L2 + np;
+      const double a0 = L0[j], a1 = L1[j], a2 = L2[j], a3 = L3[j];
+      for (int i = j; i < n; ++i) Lj[i] -= (a0 * L0[i] + a1 * L1[i]) + (a2 * L2[i] + a3 * L3[i]);
+    }
+    for (; k < j; ++k) {
+      const double* Lk = L + static_cast<std::ptrdiff_t>(k) * np;
       axpy(-Lk[j], Lk + j, Lj + j, n - j);
     }
     const double pivot = Lj[j];
@@ -200,17 +251,14 @@ bool Solver::factorize(const Problem& p) {
   }
   // J = L⁻ᵀ: column k of J is row k of Y = L⁻¹. Forward substitution L Y = I by rows of Y, each
   // finished row scaled by 1/L(k,k) and eliminated from the rows below (independent axpys)
+  for (int i = 0; i < np * np; ++i) J[i] = 0.0;
+  for (int k = 0; k < n; ++k) J[k + static_cast<std::ptrdiff_t>(k) * np] = 1.0;
   for (int k = 0; k < n; ++k) {
-    double* Jk = J + static_cast<std::ptrdiff_t>(k) * ld;
-    for (int i = 0; i < n; ++i) Jk[i] = 0.0;
-    Jk[k] = 1.0;
-  }
-  for (int k = 0; k < n; ++k) {
-    double* Jk = J + static_cast<std::ptrdiff_t>(k) * ld;
-    const double* Lk = L + static_cast<std::ptrdiff_t>(k) * ld;
+    double* Jk = J + static_cast<std::ptrdiff_t>(k) * np;
+    const double* Lk = L + static_cast<std::ptrdiff_t>(k) * np;
     const double inv = 1.0 / Lk[k];
     for (int c = 0; c <= k; ++c) Jk[c] *= inv;
-    for (int i = k + 1; i < n; ++i) axpy(-Lk[i], Jk, J + static_cast<std::ptrdiff_t>(i) * ld, k + 1);
+    for (int i = k + 1; i < n; ++i) axpy(-Lk[i], Jk, J + static_cast<std::ptrdiff_t>(i) * np, k + 1);
   }
   updates_since_factorization_ = 0;
   return true;
@@ -247,27 +295,31 @@ bool Solver::is_equality(const Problem& p, int k) const {
   return k < m ? p.l[k] == p.u[k] : p.lb[k - m] == p.ub[k - m];
 }
 
-// d = Jᵀ n. A bound's normal is ±e_j: d is ± row j of J (n loads instead of n² flops).
+// d = Jᵀ n. A bound's normal is ±e_j: d is ± row j of J (np loads instead of np² multiply-adds).
+template <int NP>
 void Solver::compute_d(const Problem& p, const Active& a) {
   const int n = p.n(), m = p.m();
-  const int ld = nmax_;
+  const int np = len<NP>(np_);
   const double* J = J_.data();
   if (a.k >= m) {
     const int j = a.k - m;
-    for (int i = 0; i < n; ++i) d_[i] = a.sign * J[j + static_cast<std::ptrdiff_t>(i) * ld];
+    const double sign = a.sign;
+    for (int i = 0; i < np; ++i) d_[i] = sign * J[j + static_cast<std::ptrdiff_t>(i) * np];
     return;
   }
   const double* c = p.C.data() + a.k;
   for (int j = 0; j < n; ++j) w_[j] = a.sign * c[static_cast<std::ptrdiff_t>(j) * m];
-  gemv_t(J, ld, n, w_.data(), d_.data());
+  for (int j = n; j < np; ++j) w_[j] = 0.0;
+  gemv_t<NP>(J, np, w_.data(), d_.data());
 }
 
 // The Householder reflection P = I - β v vᵀ (v scaled by 1/max|d₂|) with P d₂ = ‖d₂‖ e₀, and
 // w = J₂ v. Adding the constraint is then J₂ ← J₂ P = J₂ - β w vᵀ: the whole of Goldfarb–Idnani's
 // §4 "adding a constraint" in two passes over J₂ instead of n - q - 1 Givens rotations. The primal
 // step direction is z = J₂ d₂ = scale·(w + ‖d₂‖/scale · J(:,q)). Returns ‖d₂‖ (0 when d₂ = 0).
+template <int NP>
 double Solver::reflector(int n, int q) {
-  const int ld = nmax_;
+  const int np = len<NP>(np_);
   double* v = hv_.data();
   double scale = 0.0;
   for (int i = q; i < n; ++i) scale = std::max(scale, std::abs(d_[i]));
@@ -294,111 +346,122 @@ double Solver::reflector(int n, int q) {
   hscale_ = scale;
   hsigma_ = sigma;
   // w = J₂ v
-  double* w = w_.data();
-  const double* J = J_.data();
-  gemv(J, ld, n, q, n, v, w);
+  gemv<NP>(J_.data(), np, np, q, n, v, w_.data());
   return scale * sigma;
 }
 
 // Adds the constraint whose d = Jᵀn is in d_ and whose reflector() was just computed as column q of
 // R: J₂ ← J₂ - β w vᵀ, R(0:q, q) = [d₁; ‖d₂‖].
+template <int NP>
 void Solver::add_column(int n) {
   const int q = static_cast<int>(W_.size());
-  const int ld = nmax_;
+  const int np = len<NP>(np_);
   double* J = J_.data();
   const double* v = hv_.data();
   const double* w = w_.data();
   if (hbeta_ != 0.0) {
-    for (int c = q; c < n; ++c) axpy(-hbeta_ * v[c], w, J + static_cast<std::ptrdiff_t>(c) * ld, n);
+    for (int c = q; c < n; ++c) {
+      double* Jc = J + static_cast<std::ptrdiff_t>(c) * np;
+      const double f = -hbeta_ * v[c];
+      for (int i = 0; i < np; ++i) Jc[i] += f * w[i];
+    }
   }
-  for (int i = 0; i < q; ++i) R_(i, q) = d_[i];
-  R_(q, q) = hscale_ * hsigma_;
+  double* Rq = R_.data() + static_cast<std::ptrdiff_t>(q) * np;
+  for (int i = 0; i < q; ++i) Rq[i] = d_[i];
+  Rq[q] = hscale_ * hsigma_;
+  rinv_[q] = 1.0 / Rq[q];
   ++updates_since_factorization_;
 }
 
 // Removes W[pos]: its column leaves R, the Hessenberg part left behind is zeroed by rotations of
 // rows (pos, pos+1), (pos+1, pos+2), ..., applied to the columns of J as well (§4 "dropping").
-void Solver::drop(int n, int pos) {
+template <int NP>
+void Solver::drop(int pos) {
   const int q = static_cast<int>(W_.size());
-  const int ld = nmax_;
-  in_W_[W_[pos].k] = 0;
+  const int np = len<NP>(np_);
+  double* R = R_.data();
+  auto Rc = [R, np](int j) { return R + static_cast<std::ptrdiff_t>(j) * np; };
+  free_[W_[pos].k] = 1.0;
   for (int j = pos; j < q - 1; ++j) {
     W_[j] = W_[j + 1];
     u_[j] = u_[j + 1];
-    for (int i = 0; i <= j + 1; ++i) R_(i, j) = R_(i, j + 1);
+    double* Rj = Rc(j);
+    const double* Rn = Rc(j + 1);
+    for (int i = 0; i <= j + 1; ++i) Rj[i] = Rn[i];
   }
   W_.pop_back();
   double* J = J_.data();
   for (int j = pos; j < q - 1; ++j) {
-    const Givens G = givens(R_(j, j), R_(j + 1, j));
-    R_(j, j) = G.h;
-    R_(j + 1, j) = 0.0;
+    double* Rj = Rc(j);
+    const Givens G = givens(Rj[j], Rj[j + 1]);
+    Rj[j] = G.h;
+    Rj[j + 1] = 0.0;
+    rinv_[j] = 1.0 / G.h;
     for (int k = j + 1; k < q - 1; ++k) {
-      const double a = R_(j, k), b = R_(j + 1, k);
-      R_(j, k) = G.c * a + G.s * b;
-      R_(j + 1, k) = G.c * b - G.s * a;
+      double* Rk = Rc(k);
+      const double a = Rk[j], b = Rk[j + 1];
+      Rk[j] = G.c * a + G.s * b;
+      Rk[j + 1] = G.c * b - G.s * a;
     }
-    rotate_columns(J + static_cast<std::ptrdiff_t>(j) * ld, J + static_cast<std::ptrdiff_t>(j + 1) * ld, n, G);
+    rotate_columns<NP>(J + static_cast<std::ptrdiff_t>(j) * np, J + static_cast<std::ptrdiff_t>(j + 1) * np, np, G);
   }
   ++updates_since_factorization_;
 }
 
 // Warm start on a new H or C: J = L⁻ᵀ is fresh, the previous working set is added back in its order;
 // a normal that is (numerically) a combination of those before it is left out.
+template <int NP>
 void Solver::readd_working_set(const Problem& p) {
   const int n = p.n();
   W_old_.clear();
   for (const Active& a : W_) {
     W_old_.push_back(a);
-    in_W_[a.k] = 0;
+    free_[a.k] = 1.0;
   }
   W_.clear();
   for (Active a : W_old_) {
     if (!std::isfinite(rhs(p, a))) continue;
     a.equality = is_equality(p, a.k);
-    compute_d(p, a);
     const int q = static_cast<int>(W_.size());
     if (q >= n) continue;
-    const double d2 = reflector(n, q);
-    double d1 = 0.0;
-    for (int i = 0; i < q; ++i) d1 += d_[i] * d_[i];
+    compute_d<NP>(p, a);
+    const double d2 = reflector<NP>(n, q);
+    const double d1 = dot(d_.data(), d_.data(), q);
     if (!(d2 > settings.pivot_tol * std::sqrt(d1 + d2 * d2))) continue;
-    add_column(n);
+    add_column<NP>(n);
     W_.push_back(a);
-    in_W_[a.k] = 1;
+    free_[a.k] = 0.0;
   }
 }
 
 // The minimiser of ½xᵀHx + gᵀx on {N_Wᵀx = b_W} and its multipliers:
 //   v = R⁻ᵀ b_W,  x = J₁ v - J₂ J₂ᵀ g,  u = R⁻¹ (v + J₁ᵀ g).
+template <int NP>
 void Solver::primal_dual_from_working_set(const Problem& p) {
   const int n = p.n();
   const int q = static_cast<int>(W_.size());
-  const int ld = nmax_;
+  const int np = len<NP>(np_);
   const double* J = J_.data();
   const double* R = R_.data();
   // v = R⁻ᵀ b (forward substitution, columns of R are contiguous)
   for (int j = 0; j < q; ++j) {
-    const double* Rj = R + static_cast<std::ptrdiff_t>(j) * ld;
-    v_[j] = (rhs(p, W_[j]) - dot(Rj, v_.data(), j)) / Rj[j];
+    const double* Rj = R + static_cast<std::ptrdiff_t>(j) * np;
+    v_[j] = (rhs(p, W_[j]) - dot(Rj, v_.data(), j)) * rinv_[j];
   }
-  // z = Jᵀ g; w = [v; -z₂]; x = J w
-  gemv_t(J, ld, n, p.g.data(), z_.data());
+  // z = Jᵀ g; w = [v; -z₂]; x = J w (g_ is g with zero padding)
+  for (int i = 0; i < n; ++i) g_[i] = p.g[i];
+  gemv_t<NP>(J, np, g_.data(), z_.data());
   for (int i = 0; i < q; ++i) w_[i] = v_[i];
-  for (int i = q; i < n; ++i) w_[i] = -z_[i];
-  gemv(J, ld, n, 0, n, w_.data(), x_.data());
+  for (int i = q; i < np; ++i) w_[i] = -z_[i];
+  gemv<NP>(J, np, np, 0, n, w_.data(), x_.data());
   // u = R⁻¹ (v + z₁) (back substitution)
   for (int i = 0; i < q; ++i) u_[i] = v_[i] + z_[i];
-  for (int j = q - 1; j >= 0; --j) {
-    const double* Rj = R + static_cast<std::ptrdiff_t>(j) * ld;
-    u_[j] /= Rj[j];
-    axpy(-u_[j], Rj, u_.data(), j);
-  }
+  back_substitute(R, np, rinv_.data(), q, u_.data());
 }
 
 void Solver::compute_s(const Problem& p) {
   const int n = p.n(), m = p.m();
-  gemv(p.C.data(), m, m, 0, n, x_.data(), s_.data());
+  gemv<0>(p.C.data(), m, m, 0, n, x_.data(), s_.data());
 }
 
 void Solver::finish(const Problem& p, Status status, int iterations) {
@@ -418,7 +481,7 @@ void Solver::finish(const Problem& p, Status status, int iterations) {
     res.objective = std::numeric_limits<double>::quiet_NaN();
   } else {
     res.x = x_.head(n);
-    gemv(p.H.data(), n, n, 0, n, x_.data(), w_.data());
+    gemv<0>(p.H.data(), n, n, 0, n, x_.data(), w_.data());
     res.objective = 0.5 * dot(x_.data(), w_.data(), n) + dot(p.g.data(), x_.data(), n);
   }
   const int q = static_cast<int>(W_.size());
@@ -429,7 +492,9 @@ void Solver::finish(const Problem& p, Status status, int iterations) {
     if (status == Status::Optimal && a.equality && u_[j] < 0.0) {
       a.sign = -a.sign;
       u_[j] = -u_[j];
-      for (int i = 0; i <= j; ++i) R_(i, j) = -R_(i, j);
+      double* Rj = R_.data() + static_cast<std::ptrdiff_t>(j) * np_;
+      for (int i = 0; i <= j; ++i) Rj[i] = -Rj[i];
+      rinv_[j] = -rinv_[j];
     }
     // Hx + g = Σ u_j n_j = Σ u_j sign_j c_j, and the contract's y = -u·sign
     const double y = -u_[j] * a.sign;
@@ -452,7 +517,23 @@ void Solver::finish(const Problem& p, Status status, int iterations) {
 }
 
 const Result& Solver::solve(const Problem& p) {
+  switch (pad4(p.n())) {
+    case 4: return solve_padded<4>(p);
+    case 8: return solve_padded<8>(p);
+    case 12: return solve_padded<12>(p);
+    case 16: return solve_padded<16>(p);
+    case 20: return solve_padded<20>(p);
+    case 24: return solve_padded<24>(p);
+    case 28: return solve_padded<28>(p);
+    case 32: return solve_padded<32>(p);
+    default: return solve_padded<0>(p);
+  }
+}
+
+template <int NP>
+const Result& Solver::solve_padded(const Problem& p) {
   const int n = p.n(), m = p.m();
+  const int np = len<NP>(pad4(n));
   if (n > nmax_ || m > mmax_) resize(std::max(n, nmax_), std::max(m, mmax_));
   result_.warm_started = false;
   if (!validate(p, false)) {
@@ -483,19 +564,19 @@ const Result& Solver::solve(const Problem& p) {
     n_ = n;
     m_ = m;
     compute_row_scale(p);
-    if (!factorize(p)) {
+    if (!factorize<NP>(p)) {
       reset();
       x_.setZero();
       finish(p, Status::NumericalFailure, 0);
       return result_;
     }
     factor_valid_ = true;
-    if (warm) readd_working_set(p);
+    if (warm) readd_working_set<NP>(p);
   } else {
     // same H and C: J and R still describe W; drop members whose side became unbounded
     for (int j = static_cast<int>(W_.size()) - 1; j >= 0; --j) {
       if (!std::isfinite(rhs(p, W_[j]))) {
-        drop(n, j);
+        drop<NP>(j);
       } else {
         W_[j].equality = is_equality(p, W_[j].k);
       }
@@ -507,7 +588,7 @@ const Result& Solver::solve(const Problem& p) {
   // method needs a dual-feasible start)
   int iterations = 0;
   for (;;) {
-    primal_dual_from_working_set(p);
+    primal_dual_from_working_set<NP>(p);
     int worst = -1;
     double most_negative = 0.0;
     for (int j = 0; j < static_cast<int>(W_.size()); ++j) {
@@ -517,56 +598,59 @@ const Result& Solver::solve(const Problem& p) {
       }
     }
     if (worst < 0) break;
-    drop(n, worst);
+    drop<NP>(worst);
   }
 
-  const double tol = settings.feasibility_tol;
+  // the thresholds of the scan, scaled by 1/‖c_i‖: side l of row i is violated when
+  // (l_i - c_iᵀx)/‖c_i‖ > tol (1 + |l_i|/‖c_i‖), i.e. when lo_i - c_iᵀx/‖c_i‖ > 0 (likewise u, lb, ub;
+  // an infinite side gives an infinite threshold and never passes)
+  {
+    const double tol = settings.feasibility_tol;
+    const double* sc = row_scale_.data();
+    for (int i = 0; i < m; ++i) {
+      const double ls = p.l[i] * sc[i], us = p.u[i] * sc[i];
+      lo_[i] = ls - tol * (1.0 + std::abs(ls));
+      hi_[i] = us + tol * (1.0 + std::abs(us));
+    }
+    for (int j = 0; j < n; ++j) {
+      lo_[m + j] = p.lb[j] - tol * (1.0 + std::abs(p.lb[j]));
+      hi_[m + j] = p.ub[j] + tol * (1.0 + std::abs(p.ub[j]));
+    }
+  }
   bool x_fresh = true;  // x_ and u_ were just computed from W, not accumulated by steps
   for (;;) {
     // choose the most violated constraint (violation scaled by 1/‖c_i‖)
     Active add;
     double worst = 0.0;
     if (m > 0) compute_s(p);
-    // the scaled violation of each constraint (0 within the threshold), in branch-free passes that
-    // the compiler vectorises; then the largest outside W (the first of equals)
+    // the scaled excess of each constraint over its threshold (0 within it, 0 for members of W),
+    // in Eigen array expressions (packet max/min, no temporaries), then the first index of the largest
     {
+      using Arr = Eigen::Map<Eigen::ArrayXd>;
+      using CArr = Eigen::Map<const Eigen::ArrayXd>;
       double* cand = scan_.data();
-      const std::int8_t* inw = in_W_.data();
-      const double *l = p.l.data(), *u = p.u.data(), *lb = p.lb.data(), *ub = p.ub.data();
+      const double *lo = lo_.data(), *hi = hi_.data();
       const double *sv = s_.data(), *sc = row_scale_.data(), *x = x_.data();
-      // an infinite side has an infinite threshold and never passes
-      for (int i = 0; i < m; ++i) {
-        const double vl = (l[i] - sv[i]) * sc[i], vu = (sv[i] - u[i]) * sc[i];
-        const double tl = tol * (1.0 + std::abs(l[i]) * sc[i]), tu = tol * (1.0 + std::abs(u[i]) * sc[i]);
-        cand[i] = std::max(vl > tl ? vl : 0.0, vu > tu ? vu : 0.0);
+      if (m > 0) {
+        const auto v = CArr(sv, m) * CArr(sc, m);
+        Arr(cand, m) = (CArr(lo, m) - v).max(v - CArr(hi, m)).max(0.0) * CArr(free_.data(), m);
       }
-      for (int j = 0; j < n; ++j) {
-        const double vl = lb[j] - x[j], vu = x[j] - ub[j];
-        const double tl = tol * (1.0 + std::abs(lb[j])), tu = tol * (1.0 + std::abs(ub[j]));
-        cand[m + j] = std::max(vl > tl ? vl : 0.0, vu > tu ? vu : 0.0);
-      }
-      int best = -1;
-      for (int i = 0; i < m + n; ++i) {
-        if (cand[i] > worst && !inw[i]) {
-          worst = cand[i];
-          best = i;
-        }
-      }
-      if (best >= 0) {
-        // the side: the upper one when its violation is the larger (the lower one on a tie)
-        const bool row = best < m;
-        const double ss = row ? sv[best] : x[best - m], scale = row ? sc[best] : 1.0;
-        const double lo = row ? l[best] : lb[best - m], hi = row ? u[best] : ub[best - m];
-        const double vl = (lo - ss) * scale, vu = (ss - hi) * scale;
-        const double el = vl > tol * (1.0 + std::abs(lo) * scale) ? vl : 0.0;
-        const double eu = vu > tol * (1.0 + std::abs(hi) * scale) ? vu : 0.0;
-        add = {best, eu > el ? -1 : 1, false};
+      const CArr xa(x, n);
+      Arr(cand + m, n) = (CArr(lo + m, n) - xa).max(xa - CArr(hi + m, n)).max(0.0) * CArr(free_.data() + m, n);
+      const double best_value = m + n > 0 ? CArr(cand, m + n).maxCoeff() : 0.0;
+      if (best_value > 0.0) {
+        int best = 0;
+        while (cand[best] != best_value) ++best;
+        // the side: the upper one when its excess is the larger (the lower one on a tie)
+        const double v = best < m ? sv[best] * sc[best] : x[best - m];
+        add = {best, v - hi[best] > lo[best] - v ? -1 : 1, false};
+        worst = best_value;
       }
     }
     if (worst == 0.0) {
       if (x_fresh) break;
       // recompute x and u from W to shed the rounding the steps accumulated, then check again
-      primal_dual_from_working_set(p);
+      primal_dual_from_working_set<NP>(p);
       for (int j = 0; j < static_cast<int>(W_.size()); ++j) {
         if (!W_[j].equality) u_[j] = std::max(u_[j], 0.0);
       }
@@ -580,19 +664,14 @@ const Result& Solver::solve(const Problem& p) {
     // (Goldfarb–Idnani, step 2)
     double u_add = 0.0;
     for (;;) {
-      compute_d(p, add);
+      compute_d<NP>(p, add);
       const int q = static_cast<int>(W_.size());
-      const double d2 = q < n ? reflector(n, q) : 0.0;
-      double d1 = 0.0;
-      for (int i = 0; i < q; ++i) d1 += d_[i] * d_[i];
+      const double d2 = q < n ? reflector<NP>(n, q) : 0.0;
+      const double d1 = dot(d_.data(), d_.data(), q);
       const bool dependent = !(d2 > settings.pivot_tol * std::sqrt(d1 + d2 * d2));
       // r = R⁻¹ d₁
       for (int i = 0; i < q; ++i) r_[i] = d_[i];
-      for (int j = q - 1; j >= 0; --j) {
-        const double* Rj = R_.data() + static_cast<std::ptrdiff_t>(j) * nmax_;
-        r_[j] /= Rj[j];
-        axpy(-r_[j], Rj, r_.data(), j);
-      }
+      back_substitute(R_.data(), np, rinv_.data(), q, r_.data());
       // t1: the largest dual step that keeps u ≥ 0 on the inequalities of W
       double t1 = kInf;
       int block = -1;
@@ -608,8 +687,8 @@ const Result& Solver::solve(const Problem& p) {
       double t2 = kInf;
       if (!dependent) {
         const double a = hscale_ * hsigma_;
-        const double* Jq = J_.data() + static_cast<std::ptrdiff_t>(q) * nmax_;
-        for (int i = 0; i < n; ++i) z_[i] = hscale_ * w_[i] + a * Jq[i];
+        const double* Jq = J_.data() + static_cast<std::ptrdiff_t>(q) * np;
+        for (int i = 0; i < np; ++i) z_[i] = hscale_ * w_[i] + a * Jq[i];
         const double zn = d2 * d2;
         const double slack = normal_dot(p, add, x_.data()) - b_add;
         if (zn > 0.0) t2 = std::max(0.0, -slack / zn);
@@ -628,18 +707,18 @@ const Result& Solver::solve(const Problem& p) {
       for (int j = 0; j < q; ++j) u_[j] -= t * r_[j];
       u_add += t;
       if (t2 < kInf) {
-        axpy(t, z_.data(), x_.data(), n);
+        axpy(t, z_.data(), x_.data(), np);
         x_fresh = false;
       }
       if (t2 <= t1) {
-        add_column(n);
+        add_column<NP>(n);
         W_.push_back(add);
-        in_W_[add.k] = 1;
+        free_[add.k] = 0.0;
         u_[q] = u_add;
         break;
       }
       u_[block] = 0.0;
-      drop(n, block);
+      drop<NP>(block);
     }
   }
   finish(p, Status::Optimal, iterations);

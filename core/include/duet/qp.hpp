@@ -95,18 +95,21 @@ class Solver {
     bool equality = false;  // l = u: never dropped, multiplier of either sign
   };
 
+  // The solve is instantiated for the padded size NP = n rounded up to a multiple of 4 (4 ... 32),
+  // so that the loops over J's columns have compile-time trip counts; NP = 0 is the run-time size.
+  template <int NP> const Result& solve_padded(const Problem& p);
   bool validate(const Problem& p, bool check_matrices) const;
   bool is_equality(const Problem& p, int k) const;
-  bool factorize(const Problem& p);           // L Lᵀ = H, J = L⁻ᵀ
+  template <int NP> bool factorize(const Problem& p);  // L Lᵀ = H, J = L⁻ᵀ
   void compute_row_scale(const Problem& p);   // 1/‖c_i‖
   double normal_dot(const Problem& p, const Active& a, const double* v) const;  // nᵀv
   double rhs(const Problem& p, const Active& a) const;                           // b
-  void compute_d(const Problem& p, const Active& a);                             // d = Jᵀn
-  double reflector(int n, int q);             // Householder vector of d₂, w = J₂v; returns ‖d₂‖
-  void add_column(int n);                     // apply the reflector to J₂, R(:,q) = [d₁; ‖d₂‖]
-  void drop(int n, int pos);                  // remove W[pos], re-triangularise R, rotate J
-  void readd_working_set(const Problem& p);   // warm start on new H, C
-  void primal_dual_from_working_set(const Problem& p);  // x, u on the working set (EQP)
+  template <int NP> void compute_d(const Problem& p, const Active& a);           // d = Jᵀn
+  template <int NP> double reflector(int n, int q);  // Householder vector of d₂, w = J₂v; ‖d₂‖
+  template <int NP> void add_column(int n);          // J₂ ← J₂P, R(:,q) = [d₁; ‖d₂‖]
+  template <int NP> void drop(int pos);               // remove W[pos], re-triangularise R, rotate J
+  template <int NP> void readd_working_set(const Problem& p);  // warm start on new H, C
+  template <int NP> void primal_dual_from_working_set(const Problem& p);  // x, u on W (EQP)
   void compute_s(const Problem& p);           // s = C x
   void finish(const Problem& p, Status s, int iterations);
 
@@ -117,17 +120,22 @@ class Solver {
   bool keep_working_set_ = false;
   int updates_since_factorization_ = 0;
 
-  MatrixXd J_;  // nmax×nmax, J = L⁻ᵀQ (Goldfarb–Idnani 1983, §3)
-  MatrixXd R_;  // nmax×nmax, upper triangular: Qᵀ L⁻¹ N_W = [R; 0]
+  // J_ and R_ are np×np with leading dimension np = n rounded up to a multiple of 4; the padding
+  // rows and columns of J_ are zero, and so are the padding entries of x_, d_, z_, w_, g_.
+  int np_ = 0;
+  VectorXd J_;  // J = L⁻ᵀQ (Goldfarb–Idnani 1983, §3), column-major np×np
+  VectorXd R_;  // upper triangular: Qᵀ L⁻¹ N_W = [R; 0], column-major, leading dimension np
+  VectorXd rinv_;             // 1 / R(j, j)
   VectorXd H_seen_, C_seen_;  // the matrices J_ was built from, to detect an unchanged H, C
   VectorXd row_scale_;        // m: 1/‖c_i‖ (1 for a zero row)
-  VectorXd x_, s_, d_, z_, r_, u_, v_, w_;  // iterate, C x, Jᵀn, step, R⁻¹d, multipliers, scratch
+  VectorXd x_, s_, d_, z_, r_, u_, v_, w_, g_;  // iterate, C x, Jᵀn, step, R⁻¹d, multipliers, scratch, g
   VectorXd hv_;               // the Householder vector of the pending add (scaled)
   double hbeta_ = 0.0, hscale_ = 1.0, hsigma_ = 0.0;  // its β, scale and ‖d₂‖/scale
-  VectorXd scan_;             // m + n: the scaled violation of each constraint (0 if within tolerance)
+  VectorXd scan_;             // m + n: the scaled excess of each constraint over its threshold
+  VectorXd lo_, hi_;          // m + n: the scan's thresholds, l/‖c‖ - tol(1 + |l|/‖c‖), u/‖c‖ + ...
+  VectorXd free_;             // m + n: 1 outside the working set, 0 in it
   std::vector<Active> W_;            // the working set, capacity n
   std::vector<Active> W_old_;        // scratch for readd_working_set
-  std::vector<std::int8_t> in_W_;    // m + n: 1 when the constraint is in W_
 };
 
 }  // namespace duet::qp
