@@ -249,16 +249,27 @@ bool Solver::factorize(const Problem& p) {
     Lj[j] = ljj;
     for (int i = j + 1; i < n; ++i) Lj[i] *= inv;
   }
-  // J = L⁻ᵀ: column k of J is row k of Y = L⁻¹. Forward substitution L Y = I by rows of Y, each
-  // finished row scaled by 1/L(k,k) and eliminated from the rows below (independent axpys)
-  for (int i = 0; i < np * np; ++i) J[i] = 0.0;
-  for (int k = 0; k < n; ++k) J[k + static_cast<std::ptrdiff_t>(k) * np] = 1.0;
-  for (int k = 0; k < n; ++k) {
-    double* Jk = J + static_cast<std::ptrdiff_t>(k) * np;
-    const double* Lk = L + static_cast<std::ptrdiff_t>(k) * np;
-    const double inv = 1.0 / Lk[k];
-    for (int c = 0; c <= k; ++c) Jk[c] *= inv;
-    for (int i = k + 1; i < n; ++i) axpy(-Lk[i], Jk, J + static_cast<std::ptrdiff_t>(i) * np, k + 1);
+  // J = L⁻ᵀ: column i of J is row i of Y = L⁻¹, Y(i,:) = (e_iᵀ - Σ_{k<i} L(i,k) Y(k,:)) / L(i,i)
+  // (left-looking, four earlier columns per pass; column k of J is zero below row k, so each pass
+  // runs over pad4(i) entries with no scalar tail)
+  for (int t = 0; t < np * np; ++t) J[t] = 0.0;
+  for (int i = 0; i < n; ++i) {
+    double* Ji = J + static_cast<std::ptrdiff_t>(i) * np;
+    const int rows = pad4(i);
+    int k = 0;
+    for (; k + 4 <= i; k += 4) {
+      const double* J0 = J + static_cast<std::ptrdiff_t>(k) * np;
+      const double* J1 = J0 + np;
+      const double* J2 = J1 + np;
+      const double* J3 = J2 + np;
+      const double a0 = L[i + static_cast<std::ptrdiff_t>(k) * np], a1 = L[i + static_cast<std::ptrdiff_t>(k + 1) * np];
+      const double a2 = L[i + static_cast<std::ptrdiff_t>(k + 2) * np], a3 = L[i + static_cast<std::ptrdiff_t>(k + 3) * np];
+      for (int t = 0; t < rows; ++t) Ji[t] -= (a0 * J0[t] + a1 * J1[t]) + (a2 * J2[t] + a3 * J3[t]);
+    }
+    for (; k < i; ++k) axpy(-L[i + static_cast<std::ptrdiff_t>(k) * np], J + static_cast<std::ptrdiff_t>(k) * np, Ji, rows);
+    Ji[i] = 1.0;
+    const double inv = 1.0 / L[i + static_cast<std::ptrdiff_t>(i) * np];
+    for (int t = 0; t <= i; ++t) Ji[t] *= inv;
   }
   updates_since_factorization_ = 0;
   return true;
