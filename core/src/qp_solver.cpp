@@ -492,8 +492,16 @@ void Solver::finish(const Problem& p, Status status, int iterations) {
     res.objective = std::numeric_limits<double>::quiet_NaN();
   } else {
     res.x = x_.head(n);
-    gemv<0>(p.H.data(), n, n, 0, n, x_.data(), w_.data());
-    res.objective = 0.5 * dot(x_.data(), w_.data(), n) + dot(p.g.data(), x_.data(), n);
+    if (status == Status::Optimal) {
+      // at the optimum Hx + g = Σ u_j n_j and n_jᵀx = b_j on W, so xᵀHx = Σ u_j b_j - gᵀx and
+      // ½xᵀHx + gᵀx = ½(gᵀx + Σ u_j b_j): no product with H
+      double ub = 0.0;
+      for (int j = 0; j < static_cast<int>(W_.size()); ++j) ub += u_[j] * rhs(p, W_[j]);
+      res.objective = 0.5 * (dot(p.g.data(), x_.data(), n) + ub);
+    } else {
+      gemv<0>(p.H.data(), n, n, 0, n, x_.data(), w_.data());
+      res.objective = 0.5 * dot(x_.data(), w_.data(), n) + dot(p.g.data(), x_.data(), n);
+    }
   }
   const int q = static_cast<int>(W_.size());
   for (int j = 0; j < q; ++j) {
