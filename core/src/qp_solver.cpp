@@ -461,6 +461,7 @@ void Solver::primal_dual_from_working_set(const Problem& p) {
   }
   // z = Jᵀ g; w = [v; -z₂]; x = J w (g_ is g with zero padding)
   for (int i = 0; i < n; ++i) g_[i] = p.g[i];
+  for (int i = n; i < np; ++i) g_[i] = 0.0;
   gemv_t<NP>(J, np, g_.data(), z_.data());
   for (int i = 0; i < q; ++i) w_[i] = v_[i];
   for (int i = q; i < np; ++i) w_[i] = -z_[i];

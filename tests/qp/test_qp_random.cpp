@@ -116,6 +116,38 @@ TEST(QpRandom, InfeasibleBoundsAndEqualitiesAreReportedInfeasible) {
   EXPECT_NEAR(r.y_rows[0], -0.5, 1e-14);
 }
 
+// The solve runs in an np×np layout (n rounded up to 4) with zero padding, instantiated per padded
+// size: one solver reused across sizes that share a padded size (17, 18, 19, 20), across the run-time
+// path (n > 32) and back, warm and cold, gives bit for bit what a fresh solver gives.
+TEST(QpRandom, ASolverReusedAcrossSizesMatchesAFreshOne) {
+  std::mt19937_64 rng(4242);
+  Solver reused;
+  const int sizes[] = {19, 17, 20, 18, 19, 33, 5, 40, 19, 1, 4, 8, 19};
+  int compared = 0;
+  for (int round = 0; round < 3; ++round) {
+    for (const int n : sizes) {
+      RandomSpec s;
+      s.n = n;
+      s.m = uniform_int(rng, 0, 3 * n);
+      s.active_rows = std::min(s.m, uniform_int(rng, 0, n / 2));
+      s.active_bounds = uniform_int(rng, 0, n - s.active_rows);
+      const Generated gen = random_qp(rng, s);
+      if (round == 1) reused.reset();  // cold across sizes; warm attempts (sizes differ) otherwise
+      const Result r = reused.solve(gen.p);
+      Solver fresh;
+      const Result& f = fresh.solve(gen.p);
+      ASSERT_EQ(r.status, Status::Optimal) << "n " << n;
+      ASSERT_EQ(f.status, Status::Optimal) << "n " << n;
+      // the same operations in the same order: identical bits
+      for (int j = 0; j < n; ++j) ASSERT_EQ(r.x[j], f.x[j]) << "n " << n << " x[" << j << "]";
+      ASSERT_EQ(r.objective, f.objective) << "n " << n;
+      ASSERT_EQ(r.iterations, f.iterations) << "n " << n;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 39);
+}
+
 // a sequence in which g, the bounds and (half of the time) H and C drift: every warm-started
 // solve agrees with a cold solve of the same problem
 TEST(QpRandom, WarmStartReturnsTheColdAnswer) {
