@@ -158,6 +158,7 @@ ik::IKSettings ik_settings(const Scenario& s) {
   st.delta_d << s.tolerance_position, s.tolerance_orientation;
   st.spring_f = s.spring_force;
   st.spring_k = s.spring_stiffness;
+  st.spring_ramp = s.spring_ramp;
   if (s.relative_target) {
     Isometry3d T = Isometry3d::Identity();
     T.translation() = s.relative_target->head<3>();

@@ -285,9 +285,10 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
       s.W3 = r.number(w, "ik.weights", "posture", s.W3, 0.0, 1e6);
     }
     if (const YAML::Node sp = ik["spring"]) {
-      r.check_map(sp, "ik.spring", {"force", "stiffness"});
+      r.check_map(sp, "ik.spring", {"force", "stiffness", "ramp"});
       s.spring_force = r.vector<6>(sp, "ik.spring", "force", s.spring_force, -1e4, 1e4);
       s.spring_stiffness = r.vector<6>(sp, "ik.spring", "stiffness", s.spring_stiffness, 1e-6, 1e9);
+      s.spring_ramp = r.number(sp, "ik.spring", "ramp", s.spring_ramp, 0.0, 1e3);
     }
     if (const YAML::Node tn = ik["torque_speed"]) {
       r.check_map(tn, "ik.torque_speed", {"enabled", "include_bias", "headroom"});
@@ -425,7 +426,7 @@ std::string Scenario::resolved_yaml() const {
   emit_vec(out, spring_force);
   out << YAML::Key << "stiffness" << YAML::Value;
   emit_vec(out, spring_stiffness);
-  out << YAML::EndMap;
+  out << YAML::Key << "ramp" << YAML::Value << spring_ramp << YAML::EndMap;
   out << YAML::Key << "torque_speed" << YAML::Value << YAML::BeginMap << YAML::Key << "enabled" << YAML::Value
       << torque_speed << YAML::Key << "include_bias" << YAML::Value << torque_include_bias << YAML::Key << "headroom"
       << YAML::Value << torque_headroom << YAML::EndMap;

@@ -97,6 +97,7 @@ struct Scenario {
   double W3 = 1e-4;  // posture
   Vector6d spring_force = Vector6d::Zero();
   Vector6d spring_stiffness = Vector6d::Constant(1000.0);
+  double spring_ramp = 0.0;  // s: f of (23) engaged along a min-jerk blend; 0 = the paper's step
   bool torque_speed = true;
   bool torque_include_bias = true;
   double torque_headroom = 0.15;  // the QP plans on (1 − h)× the T-N curve; the stabilizer keeps h

@@ -35,6 +35,7 @@ ik:
   spring:
     force: [0, 0, -10, 0, 0, 0]              # N: −z pushes (pressing)
     stiffness: [417, 417, 417, 100, 100, 100]   # N/m: k = k_eff, calibrated (500·8.35/10)
+    ramp: 0.5                                   # s: f engaged along a min-jerk blend (d*_spring moves f/k)
 stabilizer: {omega: 100}
 phases:
   - name: approach                 # each hand 6.25 mm inward: the palms just touch the row
@@ -72,3 +73,5 @@ expect:
   - object.force.relative_error.max <= 0.25
   - object.force.relative_error.min >= -0.25
   - qp.held_cycles == 0
+  # the band: the reference keeps the relative pose within ±Δd of d*_spring, also while f ramps in
+  - samples_outside_band.reference == 0

@@ -32,6 +32,7 @@ ik:
   spring:
     force: [0, 0, 5, 0, 0, 0]            # N: +z pulls (tension)
     stiffness: [261, 261, 261, 100, 100, 100]   # N/m: k = k_eff, calibrated
+    ramp: 0.5                                   # s: f engaged along a min-jerk blend (d*_spring moves f/k)
 stabilizer: {omega: 100}
 phases:
   - name: approach                 # each hand 1 cm toward the other, bimanual off
@@ -68,3 +69,5 @@ expect:
   - object.force.relative_error.max <= 0.25
   - object.force.relative_error.min >= -0.25
   - qp.held_cycles == 0
+  # the band: the reference keeps the relative pose within ±Δd of d*_spring, also while f ramps in
+  - samples_outside_band.reference == 0

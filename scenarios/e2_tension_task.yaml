@@ -28,6 +28,7 @@ ik:
   spring:
     force: [0, 0, 5, 0, 0, 0]            # N: +z pulls (tension)
     stiffness: [261, 261, 261, 100, 100, 100]   # N/m: k = k_eff, calibrated
+    ramp: 0.5                                   # s: f engaged along a min-jerk blend (d*_spring moves f/k)
 stabilizer: {omega: 100}
 phases:
   - name: approach                 # each hand 1 cm toward the other, bimanual off

@@ -58,6 +58,8 @@ BimanualIK::BimanualIK(const RobotModel& model, const IKSettings& settings)
       solver_(model.nv(), 6 + model.nv()),
       relaxed_solver_(model.nv() + 6, 6 + model.nv()) {
   validate(settings_);
+  spring_ramp_.set_duration(settings_.spring_ramp);
+  spring_ramp_.reset(settings_.spring_f);  // the initial state: no ramp
   J_.setZero(12, n_);
   WJ_.setZero(12, n_);
   rhs_.setZero();
@@ -89,6 +91,7 @@ void BimanualIK::validate(const IKSettings& s) const {
   require((s.delta_d.array() > 2.0 * s.band_margin.array()).all(), "delta_d", "must be > 2 band_margin on every axis");
   require((s.spring_k.array() > 0.0).all(), "spring_k", "must be > 0 on every axis");
   require(s.spring_f.allFinite(), "spring_f", "must be finite");
+  require(s.spring_ramp >= 0.0 && std::isfinite(s.spring_ramp), "spring_ramp", "must be >= 0 and finite");
   require((s.K.array() >= 0.0).all() && (s.D.array() >= 0.0).all(), "K/D", "must be >= 0");
   require((s.W1_primary.array() >= 0.0).all() && (s.W1_secondary.array() >= 0.0).all(), "W1", "must be >= 0");
   require(s.W2 >= 0.0 && s.W3 >= 0.0 && s.W2 + s.W3 > 0.0, "W2/W3", "must be >= 0 with W2 + W3 > 0 (H positive definite)");
@@ -112,7 +115,7 @@ void BimanualIK::apply_settings() {
   bimanual_rows_.omega_n = s.omega_n;
   bimanual_rows_.xi = s.xi;
   bimanual_rows_.delta_d = s.delta_d;
-  bimanual_rows_.spring_f = s.spring_f;
+  set_band_spring();
   bimanual_rows_.spring_k = s.spring_k;
   bimanual_rows_.lookahead = s.lookahead;
   bimanual_rows_.dt = s.dt;
@@ -137,10 +140,46 @@ void BimanualIK::apply_settings() {
 void BimanualIK::set_settings(const IKSettings& settings) {
   validate(settings);
   const bool curve_changed = settings.tn_knee != settings_.tn_knee || settings.tn_headroom != settings_.tn_headroom;
+  const bool was_engaged = spring_engaged();
   settings_ = settings;
+  update_spring(was_engaged);
   if (curve_changed) torque_speed_ = planning_curve(model_, settings);
   apply_settings();
   update_relative_pose();
+}
+
+void BimanualIK::set_mode(Mode m) {
+  const bool was_engaged = spring_engaged();
+  settings_.mode = m;
+  update_spring(was_engaged);
+}
+
+void BimanualIK::set_bimanual(bool on) {
+  const bool was_engaged = spring_engaged();
+  settings_.bimanual = on;
+  update_spring(was_engaged);
+}
+
+void BimanualIK::update_spring(bool was_engaged) {
+  // (23)'s f: while the spring does not act it is the commanded one (nothing uses it); on engaging
+  // it starts from 0 (no spring force before), on a new commanded f from where it is
+  spring_ramp_.set_duration(settings_.spring_ramp);
+  if (!spring_engaged()) {
+    spring_ramp_.reset(settings_.spring_f);
+  } else if (!was_engaged) {
+    spring_ramp_.reset(Vector6d::Zero());
+    spring_ramp_.retarget(settings_.spring_f);
+  } else {
+    spring_ramp_.retarget(settings_.spring_f);
+  }
+  set_band_spring();
+}
+
+void BimanualIK::set_band_spring() {
+  // (23)'s f and, while it ramps, its rates: the band (24)-(25) moves with them
+  bimanual_rows_.spring_f = spring_ramp_.value();
+  bimanual_rows_.spring_f_dot = spring_ramp_.rate();
+  bimanual_rows_.spring_f_ddot = spring_ramp_.accel();
 }
 
 void BimanualIK::set_tolerance(const Vector6d& delta_d) {
@@ -165,8 +204,9 @@ void BimanualIK::set_relative_target(const Isometry3d& T_AB) {
 void BimanualIK::capture_relative_target() { set_relative_target(X_ref_A_.inverse() * X_ref_B_); }
 
 Isometry3d BimanualIK::relative_target_spring() const {
-  // (23) on SE(3): d*_p + f_p ⊘ k_p and R* exp(f_o ⊘ k_o), so that d_o = f_o ⊘ k_o at the target
-  const Vector6d shift = settings_.spring_f.cwiseQuotient(settings_.spring_k);
+  // (23) on SE(3): d*_p + f_p ⊘ k_p and R* exp(f_o ⊘ k_o), so that d_o = f_o ⊘ k_o at the target;
+  // f is the ramp's (the commanded one once engaged)
+  const Vector6d shift = spring_ramp_.value().cwiseQuotient(settings_.spring_k);
   Isometry3d T = T_AB_;
   T.translation() += shift.head<3>();
   T.linear() = T_AB_.linear() * so3::exp(shift.tail<3>());
@@ -180,6 +220,8 @@ void BimanualIK::reset(const Eigen::Ref<const VectorXd>& q0) {
   qd_ref_.setZero();
   qdd_ref_.setZero();
   q_home_ = q0;
+  spring_ramp_.reset(settings_.spring_f);  // at rest: no ramp under way
+  set_band_spring();
   solver_.reset();
   relaxed_solver_.reset();
   update_relative_pose();
@@ -218,6 +260,14 @@ void BimanualIK::build_objective(const HandTargets& desired) {
     const Vector3d r = desired.X_des_primary.linear() * T.translation();
     V_des_B.head<3>() = desired.V_des_primary.head<3>() + desired.V_des_primary.tail<3>().cross(r);
     V_des_B.tail<3>() = desired.V_des_primary.tail<3>();
+    if (spring_ramp_.ramping()) {
+      // T moves with f(t) (23): + R_A ṫ, ṫ = ḟ_p ⊘ k_p, and + R_A R* J_l(φ) φ̇, φ = f_o ⊘ k_o
+      const Vector6d shift = spring_ramp_.value().cwiseQuotient(s.spring_k);
+      const Vector6d shift_dot = spring_ramp_.rate().cwiseQuotient(s.spring_k);
+      const Matrix3d& R_A = desired.X_des_primary.linear();
+      V_des_B.head<3>() += R_A * shift_dot.head<3>();
+      V_des_B.tail<3>() += R_A * T_AB_.linear() * (so3::left_jacobian(shift.tail<3>()) * shift_dot.tail<3>());
+    }
   } else {
     X_des_B_used_ = desired.X_des_secondary;
     V_des_B = desired.V_des_secondary;
@@ -374,6 +424,9 @@ void BimanualIK::integrate() {
   q_ref_ += dt * qd_ref_ + (0.5 * dt * dt) * qdd_ref_;
   qd_ref_ += dt * qdd_ref_;
   update_relative_pose();
+  // the spring's f (23) at the next cycle
+  spring_ramp_.advance(dt);
+  set_band_spring();
 }
 
 }  // namespace duet::ik

@@ -96,15 +96,19 @@ void BimanualRows::compute(const RelativePoseKinematics& rel) {
   const Vector6d& d = rel.d();
   const Vector6d& d_dot = rel.d_dot();
   const Vector6d& drift = rel.drift();
+  // a moving band (f ramping, (23)): the damper on e = d − d_low(t), ë ≥ −ω_n²e − 2ξω_n ė, i.e. on
+  // d̈ − c̈ with the relative rate ḋ − ċ; both zero for a fixed band
+  const Vector6d c_dot = spring_f_dot.cwiseQuotient(spring_k), c_ddot = spring_f_ddot.cwiseQuotient(spring_k);
   // (21)-(22): damper (5)-(6) on d minus the drift, on the rows G(X − Y)
   A_ = rel.rows();
   conflicts_ = 0;
   for (int i = 0; i < 6; ++i) {
     bool conflict = false;
-    const DamperBounds b = damper_with_lookahead(d[i], d_dot[i], low[i], high[i], omega_n, xi, lookahead, dt, conflict);
+    const DamperBounds b =
+        damper_with_lookahead(d[i], d_dot[i] - c_dot[i], low[i], high[i], omega_n, xi, lookahead, dt, conflict);
     conflicts_ += conflict ? 1 : 0;
-    lower_[i] = b.lower - drift[i];
-    upper_[i] = b.upper - drift[i];
+    lower_[i] = b.lower + c_ddot[i] - drift[i];
+    upper_[i] = b.upper + c_ddot[i] - drift[i];
   }
 }
 

@@ -127,6 +127,71 @@ TEST(Cycle, RunTimeSwitchesKeepReferenceContinuous) {
   EXPECT_NEAR(ik.d_low()[1] + tol[1], ik.relative_target().translation()[1] + 3e-3, 1e-15);
 }
 
+TEST(Cycle, SpringRampKeepsReferenceInMovingBand) {
+  // the spring engaged (bimanual switched on) with f/k = 20 mm against a ±1 mm band: as a step
+  // (spring_ramp = 0, the paper) the reference starts 19 mm outside the band; over a 0.5 s ramp the
+  // f of (23) follows the min-jerk blend, the band moves continuously, the reference never leaves
+  // it, every QP is solved and the ramping cycles allocate nothing
+  const RobotModel& m = duet_model();
+  Vector6d f = Vector6d::Zero(), k = Vector6d::Constant(1e3);
+  f[1] = 20.0;  // 20 mm along y of the primary hand
+  for (const double ramp : {0.0, 0.5}) {
+    IKSettings settings;
+    settings.delta_d << 1e-3, 1e-3, 1e-3, kPi / 360, kPi / 360, kPi / 360;
+    settings.spring_ramp = ramp;
+    settings.mode = Mode::Task;
+    settings.bimanual = false;
+    settings.spring_f = f;
+    settings.spring_k = k;
+    BimanualIK ik(m, settings);
+    ik.reset(test::home_q());
+    HandTargets h;
+    h.X_des_primary = ik.X_ref_primary();
+    h.X_des_secondary = ik.X_ref_secondary();
+    for (int i = 0; i < 50; ++i) ik.step(h);  // disengaged: f is not used
+    const Vector6d d_low_0 = ik.d_low() - f.cwiseQuotient(k);  // the band about d* alone
+    ik.set_bimanual(true);
+    ik.set_mode(Mode::Constrained);
+    if (ramp == 0.0) {
+      EXPECT_EQ(ik.spring_force(), f);  // the step, at once
+      ik.step(h);
+      EXPECT_GT((ik.d_low() - ik.d()).maxCoeff(), 0.018);
+      continue;
+    }
+    EXPECT_EQ(ik.spring_force(), Vector6d::Zero());  // engaging starts from no force
+    const int steps = static_cast<int>(std::lround(ramp / settings.dt));
+    double worst_excess = -1.0, worst_profile = 0.0, worst_band_step = 0.0;
+    int not_solved = 0;
+    Vector6d d_low_prev = ik.d_low();
+    g_allocations = 0;
+    g_counting = true;
+    Eigen::internal::set_is_malloc_allowed(false);
+    for (int i = 0; i < steps + 200; ++i) {
+      // f at τ = i dt against the blend written out: 6s⁵ − 15s⁴ + 10s³
+      const double s = std::min(i * settings.dt / ramp, 1.0);
+      const double sigma = s * s * s * (6.0 * s * s - 15.0 * s + 10.0);
+      worst_profile = std::max(worst_profile, (ik.spring_force() - sigma * f).cwiseAbs().maxCoeff());
+      const CycleReport& r = ik.step(h);
+      not_solved += r.outcome != CycleOutcome::Solved;
+      worst_excess = std::max({worst_excess, (ik.d() - ik.d_high()).maxCoeff(), (ik.d_low() - ik.d()).maxCoeff()});
+      worst_band_step = std::max(worst_band_step, (ik.d_low() - d_low_prev).cwiseAbs().maxCoeff());
+      d_low_prev = ik.d_low();
+    }
+    Eigen::internal::set_is_malloc_allowed(true);
+    g_counting = false;
+    if (DUET_COUNT_MALLOC) {
+      EXPECT_EQ(g_allocations.load(), 0);
+    }
+    EXPECT_LT(worst_profile, 1e-12);
+    EXPECT_EQ(ik.spring_force(), f);  // the end: exactly the commanded f
+    EXPECT_EQ(not_solved, 0);
+    EXPECT_LE(worst_excess, 0.0);
+    // the band moved by f/k, at most 1.875 (f/k)/T·dt per cycle
+    EXPECT_LE(worst_band_step, 1.875 * 0.02 / ramp * settings.dt * (1.0 + 1e-6));
+    EXPECT_NEAR(ik.d_low()[1], d_low_0[1] + 0.02, 1e-12);
+  }
+}
+
 TEST(Cycle, InfeasibleQPIsRelaxedAndRecovers) {
   // a spring asking for the hands 10 m further apart: the damper wants d̈ ≈ ω_n² · 10 m, beyond the
   // T-N limits, so the QP is infeasible; the slack QP gives the least violation and the cycle goes on

@@ -8,6 +8,7 @@
 //   ẍ_cmd = K (x_des − x_ref,pre) + D (ẋ_des − ẋ_ref,pre)        (26)/(28), per hand, 6-D in W:
 //            pose error [p_des − p_ref; log(R_des R_refᵀ)]
 //   x_des,secondary = x_des,primary ∘ T  when bimanual is on      (27), T from d*_spring
+//   d*_spring = d* + f ⊘ k, f engaged over spring_ramp seconds     (23), duet: SpringRamp
 //
 //   minimize over q̈ ∈ Rⁿ   ‖J q̈ + J̇q̇ − ẍ_cmd,bi‖²_W1             (29), J = [J_A; J_B] 12×n
 //                          + ‖q̈ − q̈_ref,pre‖²_W2                  (30)
@@ -31,6 +32,7 @@
 
 #include "duet/ik/constraints.hpp"
 #include "duet/ik/relative_pose.hpp"
+#include "duet/ik/spring_ramp.hpp"
 #include "duet/qp.hpp"
 #include "duet/robot_model.hpp"
 #include "duet/types.hpp"
@@ -70,6 +72,10 @@ struct IKSettings {
   Vector6d delta_d = (Vector6d() << 0.015, 0.015, 0.015, kDeg2, kDeg2, kDeg2).finished();
   Vector6d spring_f = Vector6d::Zero();           // N, N·m
   Vector6d spring_k = Vector6d::Constant(1e3);    // N/m, N·m/rad; > 0
+  // s, >= 0: when f changes, or the spring engages (constrained mode or bimanual switched on from
+  // neither), the f of (23) moves from its value then (0 on engaging) to the new one along a
+  // min-jerk blend over this time (spring_ramp.hpp); 0 = the paper's step
+  double spring_ramp = 0.0;
   // the fixed relative transform T = X_AB* (d*_p = its translation, R* its rotation); when empty
   // reset() captures the relative pose of q0
   std::optional<Isometry3d> relative_target;
@@ -138,8 +144,8 @@ class BimanualIK {
   // Between cycles; the reference state is kept (no jump). Throws InputError for bad values.
   void set_settings(const IKSettings& settings);
   const IKSettings& settings() const { return settings_; }
-  void set_mode(Mode m) { settings_.mode = m; }
-  void set_bimanual(bool on) { settings_.bimanual = on; }
+  void set_mode(Mode m);
+  void set_bimanual(bool on);
   void set_tolerance(const Vector6d& delta_d);
   void set_spring(const Vector6d& f, const Vector6d& k);
   void set_relative_target(const Isometry3d& T_AB);
@@ -160,6 +166,9 @@ class BimanualIK {
   Vector6d d_low() const { return bimanual_rows_.d_low(); }
   Vector6d d_high() const { return bimanual_rows_.d_high(); }
   Vector6d margin() const;
+  // the f used in (23) this cycle (settings().spring_f is the commanded one) and its rate ḟ
+  const Vector6d& spring_force() const { return spring_ramp_.value(); }
+  const Vector6d& spring_force_rate() const { return spring_ramp_.rate(); }
   const Isometry3d& relative_target() const { return T_AB_; }
   Isometry3d relative_target_spring() const;  // T with the spring shift, the one (27) uses
   // hand poses of the current reference
@@ -179,6 +188,10 @@ class BimanualIK {
   void build_objective(const HandTargets& desired);
   void build_constraints();
   bool finite_qdd() const;
+  // the spring acts in constrained mode (the band about d*_spring) or with bimanual on ((27) via T)
+  bool spring_engaged() const { return settings_.mode == Mode::Constrained || settings_.bimanual; }
+  void update_spring(bool was_engaged);  // the ramp of f after a change of settings_
+  void set_band_spring();                // the ramp's f, ḟ, f̈ → bimanual_rows_
 
   const RobotModel& model_;
   IKSettings settings_;
@@ -191,6 +204,7 @@ class BimanualIK {
   JointLimitBounds joint_limits_;
   TorqueSpeedRows torque_speed_;
   BimanualRows bimanual_rows_;
+  SpringRamp spring_ramp_;  // f of (23)
   Isometry3d T_AB_ = Isometry3d::Identity();
   bool have_T_ = false;
 

@@ -106,6 +106,9 @@ class BimanualRows {
   Vector6d d_star = Vector6d::Zero();              // d* (its orientation part is 0: R* is in d_o)
   Vector6d spring_f = Vector6d::Zero();            // f (23)
   Vector6d spring_k = Vector6d::Constant(1.0);     // k (23)
+  // ḟ, f̈ while f ramps (SpringRamp): the band moves with ċ = ḟ ⊘ k, c̈ = f̈ ⊘ k and the damper acts
+  // on the distance to the moving bound (duet; zero = the paper's fixed band)
+  Vector6d spring_f_dot = Vector6d::Zero(), spring_f_ddot = Vector6d::Zero();
   // discrete time (docs/controller.md): the look-ahead row on the same matrix and a tiny margin
   // by which both the damper and the look-ahead see the band shrunk
   bool lookahead = true;
