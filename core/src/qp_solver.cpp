@@ -10,8 +10,10 @@
 // so H⁻¹ = J Jᵀ, the primal step direction for a new normal n is z = J₂ J₂ᵀ n and the dual one
 // r = R⁻¹ J₁ᵀ n (J₁: first q columns of J, J₂: the rest). J and R are updated when a constraint
 // enters W (one Householder reflection of J₂) or leaves it (Givens rotations), never recomputed
-// within a solve. The kernels work on raw columns (axpy form, dot products with four accumulators,
-// Eigen's gemv on maps), with no dynamic-size temporaries.
+// within a solve. J and R live in an np×np block (np = n rounded up to 4, zero padding) and the solve
+// is instantiated per np up to 32, so the loops over J's columns have compile-time trip counts; the
+// kernels are plain loops on raw columns (axpy form, dot products with four accumulators), with no
+// dynamic-size temporaries.
 
 #include <algorithm>
 #include <cmath>
