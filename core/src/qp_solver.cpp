@@ -100,6 +100,22 @@ inline void axpy(double alpha, const double* x, double* y, int n) {
   for (int i = 0; i < n; ++i) y[i] += alpha * x[i];
 }
 
+// y(i0:i1) -= Σ_{k<count} A(r, k) X(i0:i1, k), with A and X column-major (leading dimension ld):
+// the left-looking update of both the Cholesky factor and J = L⁻ᵀ, four columns of X per pass
+inline void subtract_left_columns(const double* X, const double* A, int r, int ld, int count, int i0, int i1, double* y) {
+  const auto col = [ld](const double* M, int k) { return M + static_cast<std::ptrdiff_t>(k) * ld; };
+  int k = 0;
+  for (; k + 4 <= count; k += 4) {
+    const double* X0 = col(X, k);
+    const double* X1 = col(X, k + 1);
+    const double* X2 = col(X, k + 2);
+    const double* X3 = col(X, k + 3);
+    const double a0 = col(A, k)[r], a1 = col(A, k + 1)[r], a2 = col(A, k + 2)[r], a3 = col(A, k + 3)[r];
+    for (int i = i0; i < i1; ++i) y[i] -= (a0 * X0[i] + a1 * X1[i]) + (a2 * X2[i] + a3 * X3[i]);
+  }
+  for (; k < count; ++k) axpy(-col(A, k)[r], col(X, k) + i0, y + i0, i1 - i0);
+}
+
 // y = A(:, c0:c1) x(c0:c1) for a column-major A with `rows` rows (a multiple of 4 when NP > 0) and
 // leading dimension lda: four columns per pass over y
 template <int NP>
@@ -231,19 +247,7 @@ bool Solver::factorize(const Problem& p) {
     const double* Hj = p.H.data() + static_cast<std::ptrdiff_t>(j) * n;
     for (int i = j; i < n; ++i) Lj[i] = Hj[i];
     // L(j:, j) = H(j:, j) - Σ_k L(j, k) L(j:, k)   (left-looking)
-    int k = 0;
-    for (; k + 4 <= j; k += 4) {
-      const double* L0 = L + static_cast<std::ptrdiff_t>(k) * np;
-      const double* L1 = L0 + np;
-      const double* L2 = L1 + np;
-      const double* L3 = L2 + np;
-      const double a0 = L0[j], a1 = L1[j], a2 = L2[j], a3 = L3[j];
-      for (int i = j; i < n; ++i) Lj[i] -= (a0 * L0[i] + a1 * L1[i]) + (a2 * L2[i] + a3 * L3[i]);
-    }
-    for (; k < j; ++k) {
-      const double* Lk = L + static_cast<std::ptrdiff_t>(k) * np;
-      axpy(-Lk[j], Lk + j, Lj + j, n - j);
-    }
+    subtract_left_columns(L, L, j, np, j, j, n, Lj);
     const double pivot = Lj[j];
     // [NUMERIC] a pivot below 1e-14 of the largest diagonal: H is not (numerically) positive definite
     if (!(pivot > 1e-14 * hmax)) return false;
@@ -257,18 +261,7 @@ bool Solver::factorize(const Problem& p) {
   for (int t = 0; t < np * np; ++t) J[t] = 0.0;
   for (int i = 0; i < n; ++i) {
     double* Ji = J + static_cast<std::ptrdiff_t>(i) * np;
-    const int rows = pad4(i);
-    int k = 0;
-    for (; k + 4 <= i; k += 4) {
-      const double* J0 = J + static_cast<std::ptrdiff_t>(k) * np;
-      const double* J1 = J0 + np;
-      const double* J2 = J1 + np;
-      const double* J3 = J2 + np;
-      const double a0 = L[i + static_cast<std::ptrdiff_t>(k) * np], a1 = L[i + static_cast<std::ptrdiff_t>(k + 1) * np];
-      const double a2 = L[i + static_cast<std::ptrdiff_t>(k + 2) * np], a3 = L[i + static_cast<std::ptrdiff_t>(k + 3) * np];
-      for (int t = 0; t < rows; ++t) Ji[t] -= (a0 * J0[t] + a1 * J1[t]) + (a2 * J2[t] + a3 * J3[t]);
-    }
-    for (; k < i; ++k) axpy(-L[i + static_cast<std::ptrdiff_t>(k) * np], J + static_cast<std::ptrdiff_t>(k) * np, Ji, rows);
+    subtract_left_columns(J, L, i, np, i, 0, pad4(i), Ji);
     Ji[i] = 1.0;
     const double inv = 1.0 / L[i + static_cast<std::ptrdiff_t>(i) * np];
     for (int t = 0; t <= i; ++t) Ji[t] *= inv;
