@@ -6,21 +6,6 @@
 
 namespace duet::ik {
 
-double min_jerk_blend(double s) {
-  s = std::clamp(s, 0.0, 1.0);
-  return s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
-}
-
-double min_jerk_blend_rate(double s) {
-  s = std::clamp(s, 0.0, 1.0);
-  return 30.0 * s * s * (1.0 + s * (-2.0 + s));
-}
-
-double min_jerk_blend_accel(double s) {
-  s = std::clamp(s, 0.0, 1.0);
-  return 60.0 * s * (1.0 + s * (-3.0 + 2.0 * s));
-}
-
 void SpringRamp::set_duration(double T) {
   if (!(T >= 0.0) || !std::isfinite(T)) throw InputError("ik settings", "spring_ramp", "must be >= 0 and finite");
   T_ = T;

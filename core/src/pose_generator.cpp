@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "duet/error.hpp"
+#include "duet/min_jerk.hpp"
 #include "duet/so3.hpp"
 
 namespace duet {
@@ -38,10 +39,10 @@ MinJerkGenerator::MinJerkGenerator(const Isometry3d& X_start, const Isometry3d& 
 }
 
 PoseSample MinJerkGenerator::sample(double t) {
-  // s(τ) = 10τ³ − 15τ⁴ + 6τ⁵, ds/dt = (30τ² − 60τ³ + 30τ⁴)/T
-  const double tau = std::clamp(t / T_, 0.0, 1.0);
-  const double s = tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
-  const double s_dot = (t >= T_ || t <= 0.0) ? 0.0 : 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / T_;
+  // s(τ) = 10τ³ − 15τ⁴ + 6τ⁵, ds/dt = s'(τ)/T (duet/min_jerk.hpp; 0 before and after the motion)
+  const double tau = t / T_;
+  const double s = min_jerk_blend(tau);
+  const double s_dot = min_jerk_blend_rate(tau) / T_;
   PoseSample out;
   out.X.translation() = X0_.translation() + s * dp_;
   out.X.linear() = X0_.linear() * so3::exp(s * dphi_);

@@ -11,14 +11,15 @@
 // band (24)-(25). T = 0 is the paper's step: f = f_1 at once. A retarget during a ramp starts the
 // next one from the current f (value continuous; the rate restarts from zero). No allocation.
 
+#include "duet/min_jerk.hpp"
 #include "duet/types.hpp"
 
 namespace duet::ik {
 
-// σ(s) and σ'(s) above; s is clamped to [0, 1]
-double min_jerk_blend(double s);
-double min_jerk_blend_rate(double s);
-double min_jerk_blend_accel(double s);
+// σ, σ', σ'' above: duet::min_jerk_blend, _rate, _accel (duet/min_jerk.hpp)
+using duet::min_jerk_blend;
+using duet::min_jerk_blend_rate;
+using duet::min_jerk_blend_accel;
 
 class SpringRamp {
  public:
