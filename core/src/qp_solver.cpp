@@ -28,6 +28,11 @@ namespace {
 // it from H (the orthogonality of Q degrades by about one rounding error per update)
 constexpr int kRefactorAfterUpdates = 20000;
 
+// [NUMERIC] the direct solve of a working set (Solver::solve_working_set_directly) accepts a row of W
+// only when its squared distance from the rows before it, in H's metric, is above this fraction of
+// its squared length (a distance above 1e-3 of the length)
+constexpr double kDirectPivot = 1e-6;
+
 // n rounded up to a multiple of 4: the leading dimension of J and R
 constexpr int pad4(int n) { return (n + 3) & ~3; }
 
@@ -100,20 +105,29 @@ inline void axpy(double alpha, const double* x, double* y, int n) {
   for (int i = 0; i < n; ++i) y[i] += alpha * x[i];
 }
 
-// y(i0:i1) -= Σ_{k<count} A(r, k) X(i0:i1, k), with A and X column-major (leading dimension ld):
-// the left-looking update of both the Cholesky factor and J = L⁻ᵀ, four columns of X per pass
-inline void subtract_left_columns(const double* X, const double* A, int r, int ld, int count, int i0, int i1, double* y) {
+// y(i0:i1) += Sign·Σ_{k0≤k<k1} A(r, k) X(i0:i1, k), with A and X column-major (leading dimension
+// ld): the left-looking update of the Cholesky factors and of J = L⁻ᵀ, four columns of X per pass
+template <int Sign = -1>
+inline void update_from_left_columns(const double* X, const double* A, int r, int ld, int k0, int k1, int i0, int i1,
+                                     double* y) {
   const auto col = [ld](const double* M, int k) { return M + static_cast<std::ptrdiff_t>(k) * ld; };
-  int k = 0;
-  for (; k + 4 <= count; k += 4) {
+  int k = k0;
+  for (; k + 4 <= k1; k += 4) {
     const double* X0 = col(X, k);
     const double* X1 = col(X, k + 1);
     const double* X2 = col(X, k + 2);
     const double* X3 = col(X, k + 3);
     const double a0 = col(A, k)[r], a1 = col(A, k + 1)[r], a2 = col(A, k + 2)[r], a3 = col(A, k + 3)[r];
-    for (int i = i0; i < i1; ++i) y[i] -= (a0 * X0[i] + a1 * X1[i]) + (a2 * X2[i] + a3 * X3[i]);
+    for (int i = i0; i < i1; ++i) {
+      const double sum = (a0 * X0[i] + a1 * X1[i]) + (a2 * X2[i] + a3 * X3[i]);
+      if constexpr (Sign < 0) {
+        y[i] -= sum;
+      } else {
+        y[i] += sum;
+      }
+    }
   }
-  for (; k < count; ++k) axpy(-col(A, k)[r], col(X, k) + i0, y + i0, i1 - i0);
+  for (; k < k1; ++k) axpy(Sign * col(A, k)[r], col(X, k) + i0, y + i0, i1 - i0);
 }
 
 // y = A(:, c0:c1) x(c0:c1) for a column-major A with `rows` rows (a multiple of 4 when NP > 0) and
@@ -202,6 +216,15 @@ void Solver::resize(int n, int m) {
   hi_.resize(mmax_ + nmax_);
   free_.setOnes(mmax_ + nmax_);
   result_.active.reserve(nmax_);
+  // nt = nf + qr ≤ 2n (qr ≤ nf ≤ n), leading dimension pad4(nt + 1)
+  eqp_G_.resize(static_cast<Eigen::Index>(pad4(2 * nmax_ + 1)) * (2 * nmax_));
+  eqp_linv_.resize(2 * nmax_);
+  eqp_z_.resize(2 * nmax_);
+  eqp_free_.resize(nmax_);
+  eqp_row_pos_.resize(nmax_);
+  eqp_bound_pos_.resize(nmax_);
+  eqp_row_k_.resize(nmax_);
+  eqp_row_sign_.resize(nmax_);
   W_.clear();  // free_ was set to 1 above
   factor_valid_ = false;
   keep_working_set_ = false;
@@ -219,15 +242,14 @@ bool Solver::validate(const Problem& p, bool check_matrices) const {
   if (p.H.cols() != n || p.g.size() != n || p.lb.size() != n || p.ub.size() != n) return false;
   if ((m > 0 && p.C.cols() != n) || p.l.size() != m || p.u.size() != m) return false;
   if (!all_finite(p.g.data(), n)) return false;
-  if (check_matrices && (!all_finite(p.H.data(), p.H.size()) || !all_finite(p.C.data(), p.C.size()))) return false;
-  // l ≤ u (false for a NaN), l < +∞, u > -∞, and the same for the bounds
-  for (int i = 0; i < m; ++i) {
-    if (!(p.l[i] <= p.u[i]) || p.l[i] == kInf || p.u[i] == -kInf) return false;
-  }
-  for (int j = 0; j < n; ++j) {
-    if (!(p.lb[j] <= p.ub[j]) || p.lb[j] == kInf || p.ub[j] == -kInf) return false;
-  }
-  return true;
+  // (C's finiteness is checked by compute_row_scale, in its pass over C)
+  if (check_matrices && !all_finite(p.H.data(), p.H.size())) return false;
+  // l ≤ u (false for a NaN), l < +∞, u > -∞, and the same for the bounds (packet comparisons)
+  const auto sides_ok = [](const VectorXd& lo, const VectorXd& hi) {
+    const auto l = lo.array(), u = hi.array();
+    return ((l <= u) && (l < kInf) && (u > -kInf)).all();
+  };
+  return sides_ok(p.l, p.u) && sides_ok(p.lb, p.ub);
 }
 
 // H = L Lᵀ (L lower triangular, kept in R_ as scratch; left-looking, four columns of L per pass),
@@ -247,7 +269,7 @@ bool Solver::factorize(const Problem& p) {
     const double* Hj = p.H.data() + static_cast<std::ptrdiff_t>(j) * n;
     for (int i = j; i < n; ++i) Lj[i] = Hj[i];
     // L(j:, j) = H(j:, j) - Σ_k L(j, k) L(j:, k)   (left-looking)
-    subtract_left_columns(L, L, j, np, j, j, n, Lj);
+    update_from_left_columns(L, L, j, np, 0, j, j, n, Lj);
     const double pivot = Lj[j];
     // [NUMERIC] a pivot below 1e-14 of the largest diagonal: H is not (numerically) positive definite
     if (!(pivot > 1e-14 * hmax)) return false;
@@ -261,7 +283,7 @@ bool Solver::factorize(const Problem& p) {
   for (int t = 0; t < np * np; ++t) J[t] = 0.0;
   for (int i = 0; i < n; ++i) {
     double* Ji = J + static_cast<std::ptrdiff_t>(i) * np;
-    subtract_left_columns(J, L, i, np, i, 0, pad4(i), Ji);
+    update_from_left_columns(J, L, i, np, 0, i, 0, pad4(i), Ji);
     Ji[i] = 1.0;
     const double inv = 1.0 / L[i + static_cast<std::ptrdiff_t>(i) * np];
     for (int t = 0; t <= i; ++t) Ji[t] *= inv;
@@ -270,15 +292,37 @@ bool Solver::factorize(const Problem& p) {
   return true;
 }
 
-void Solver::compute_row_scale(const Problem& p) {
+// 1/‖c_i‖ (1 for a zero row); false when C holds a NaN or ±∞. A sum of squares is finite exactly
+// when its row is, unless a huge entry overflows it: such a row is measured again, scaled.
+bool Solver::compute_row_scale(const Problem& p) {
   const int n = p.n(), m = p.m();
-  double* scale = row_scale_.data();
-  for (int i = 0; i < m; ++i) scale[i] = 0.0;
+  double* sum = row_scale_.data();
+  for (int i = 0; i < m; ++i) sum[i] = 0.0;
   for (int j = 0; j < n; ++j) {
     const double* Cj = p.C.data() + static_cast<std::ptrdiff_t>(j) * m;
-    for (int i = 0; i < m; ++i) scale[i] += Cj[i] * Cj[i];
+    for (int i = 0; i < m; ++i) sum[i] += Cj[i] * Cj[i];
   }
-  for (int i = 0; i < m; ++i) scale[i] = scale[i] > 0.0 ? 1.0 / std::sqrt(scale[i]) : 1.0;
+  Eigen::Map<Eigen::ArrayXd> s(sum, m);
+  if (s.isFinite().all()) {
+    s = (s > 0.0).select(s.sqrt().inverse(), 1.0);
+    return true;
+  }
+  for (int i = 0; i < m; ++i) {
+    if (std::isfinite(sum[i])) {
+      sum[i] = sum[i] > 0.0 ? 1.0 / std::sqrt(sum[i]) : 1.0;
+      continue;
+    }
+    double big = 0.0;
+    for (int j = 0; j < n; ++j) big = std::max(big, std::abs(p.C(i, j)));
+    if (!std::isfinite(big)) return false;  // (a NaN never raises the max: check the row itself)
+    double scaled = 0.0;
+    for (int j = 0; j < n; ++j) {
+      if (!std::isfinite(p.C(i, j))) return false;
+      scaled += (p.C(i, j) / big) * (p.C(i, j) / big);
+    }
+    sum[i] = 1.0 / (big * std::sqrt(scaled));
+  }
+  return true;
 }
 
 double Solver::normal_dot(const Problem& p, const Active& a, const double* v) const {
@@ -471,6 +515,201 @@ void Solver::compute_s(const Problem& p) {
   gemv<0>(p.C.data(), m, m, 0, n, x_.data(), s_.data());
 }
 
+// The thresholds of the scan, scaled by 1/‖c_i‖: side l of row i is violated when
+// (l_i - c_iᵀx)/‖c_i‖ > tol (1 + |l_i|/‖c_i‖), i.e. when lo_i - c_iᵀx/‖c_i‖ > 0 (likewise u, lb, ub;
+// an infinite side gives an infinite threshold and never passes).
+void Solver::compute_thresholds(const Problem& p) {
+  const int n = p.n(), m = p.m();
+  const double tol = settings.feasibility_tol;
+  const double* sc = row_scale_.data();
+  for (int i = 0; i < m; ++i) {
+    const double ls = p.l[i] * sc[i], us = p.u[i] * sc[i];
+    lo_[i] = ls - tol * (1.0 + std::abs(ls));
+    hi_[i] = us + tol * (1.0 + std::abs(us));
+  }
+  for (int j = 0; j < n; ++j) {
+    lo_[m + j] = p.lb[j] - tol * (1.0 + std::abs(p.lb[j]));
+    hi_[m + j] = p.ub[j] + tol * (1.0 + std::abs(p.ub[j]));
+  }
+}
+
+// The most violated constraint outside W (violation scaled by 1/‖c_i‖) in `add`, and its scaled
+// excess over the threshold; 0 when x satisfies every constraint.
+double Solver::most_violated(const Problem& p, Active& add) {
+  const int n = p.n(), m = p.m();
+  if (m > 0) compute_s(p);
+  // the scaled excess of each constraint over its threshold (0 within it, 0 for members of W), in
+  // Eigen array expressions (packet max/min, no temporaries), then the first index of the largest
+  using Arr = Eigen::Map<Eigen::ArrayXd>;
+  using CArr = Eigen::Map<const Eigen::ArrayXd>;
+  double* cand = scan_.data();
+  const double *lo = lo_.data(), *hi = hi_.data();
+  const double *sv = s_.data(), *sc = row_scale_.data(), *x = x_.data();
+  if (m > 0) {
+    const auto v = CArr(sv, m) * CArr(sc, m);
+    Arr(cand, m) = (CArr(lo, m) - v).max(v - CArr(hi, m)).max(0.0) * CArr(free_.data(), m);
+  }
+  const CArr xa(x, n);
+  Arr(cand + m, n) = (CArr(lo + m, n) - xa).max(xa - CArr(hi + m, n)).max(0.0) * CArr(free_.data() + m, n);
+  const double best_value = m + n > 0 ? CArr(cand, m + n).maxCoeff() : 0.0;
+  if (!(best_value > 0.0)) return 0.0;
+  int best = 0;
+  while (cand[best] != best_value) ++best;
+  // the side: the upper one when its excess is the larger (the lower one on a tie)
+  const double v = best < m ? sv[best] * sc[best] : x[best - m];
+  add = {best, v - hi[best] > lo[best] - v ? -1 : 1, false};
+  return best_value;
+}
+
+// A warm start on a new H or C (Result::direct): before any J is built, the previous working set W
+// is tried as the optimal one. Its bounds fix their variables (x_B = b_B); on the free variables F
+// its rows N_F (n = sign·c_k) leave the equality-constrained problem, Hx + g = N u and N_Wᵀx = b_W:
+//
+//   [H_FF  N_F] [  x_F ]   [ -g_F - H_FB x_B ]
+//   [N_Fᵀ   0 ] [ -u_r ] = [ b_r - N_Bᵀ x_B  ]
+//
+// solved by one factorisation G = L D Lᵀ: the Cholesky factor of H_FF, then that of the Schur
+// complement N_Fᵀ H_FF⁻¹ N_F (the range-space method); the bounds' multipliers come from the rows
+// of Hx + g = N u that F does not cover. When every inequality of W has u ≥ 0, W's rows hold
+// (residual within the scan's tolerance) and the scan finds no violated constraint, (x, u)
+// satisfies the KKT conditions: it is the optimum, for O((n_F + q_r)³/6) work instead of J = L⁻ᵀ and
+// q reflections of it. Otherwise (or on a nearly dependent row, a tiny pivot, an unbounded side)
+// false: nothing the solve needs was changed but x_ and u_, which it recomputes.
+bool Solver::solve_working_set_directly(const Problem& p) {
+  const int n = p.n(), m = p.m();
+  const int q = static_cast<int>(W_.size());
+  int* F = eqp_free_.data();
+  int* row_pos = eqp_row_pos_.data();      // position in W of its i-th row
+  int* row_k = eqp_row_k_.data();          // and that row's index in C
+  double* row_sign = eqp_row_sign_.data(); // and its side
+  int* bound_pos = eqp_bound_pos_.data();  // position in W of its t-th bound
+  // x_B from the bounds of W; F marked by 1 in eqp_free_ first, then listed
+  for (int j = 0; j < n; ++j) F[j] = 1;
+  int qr = 0, qb = 0;
+  for (int w = 0; w < q; ++w) {
+    Active& a = W_[w];
+    const double b = rhs(p, a);
+    if (!std::isfinite(b)) return false;
+    a.equality = is_equality(p, a.k);
+    if (a.k >= m) {
+      F[a.k - m] = 0;
+      x_[a.k - m] = a.sign * b;  // lb for sign +1, ub for sign -1
+      bound_pos[qb++] = w;
+    } else {
+      row_pos[qr] = w;
+      row_k[qr] = a.k;
+      row_sign[qr++] = a.sign;
+    }
+  }
+  int nf = 0;
+  for (int j = 0; j < n; ++j) {
+    if (F[j]) F[nf++] = j;  // nf ≤ j: overwrites only flags already read
+  }
+  if (qr > nf) return false;
+
+  // G and the right-hand side r as a border row nt: only the lower triangle, column-major, leading
+  // dimension nt + 1 rounded up to 4 (aligned columns). Column c < nf is variable F[c].
+  const int nt = nf + qr, ld = pad4(nt + 1);
+  double* G = eqp_G_.data();
+  const double* H = p.H.data();
+  const double* C = p.C.data();
+  const auto column = [G, ld](int j) { return G + static_cast<std::ptrdiff_t>(j) * ld; };
+  double hmax = 0.0;
+  for (int c = 0; c < nf; ++c) {
+    const double* Hc = H + static_cast<std::ptrdiff_t>(F[c]) * n;  // H symmetric: row F[c] too
+    const double* Cc = C + static_cast<std::ptrdiff_t>(F[c]) * m;
+    double* Gc = column(c);
+    for (int r = c; r < nf; ++r) Gc[r] = Hc[F[r]];
+    for (int i = 0; i < qr; ++i) Gc[nf + i] = row_sign[i] * Cc[row_k[i]];
+    double r = -p.g[F[c]];
+    for (int t = 0; t < qb; ++t) {
+      const int j = W_[bound_pos[t]].k - m;
+      r -= Hc[j] * x_[j];
+    }
+    Gc[nt] = r;
+    hmax = std::max(hmax, std::abs(Gc[c]));
+  }
+  for (int i = 0; i < qr; ++i) {
+    const Active& a = W_[row_pos[i]];
+    double* Gc = column(nf + i);
+    for (int r = nf + i; r < nt; ++r) Gc[r] = 0.0;
+    double b = rhs(p, a);
+    for (int t = 0; t < qb; ++t) {
+      const int j = W_[bound_pos[t]].k - m;
+      b -= a.sign * C[a.k + static_cast<std::ptrdiff_t>(j) * m] * x_[j];
+    }
+    Gc[nt] = b;
+  }
+
+  // G = L D Lᵀ, D = +1 on the nf columns of H_FF, -1 on the qr of the Schur complement, in one
+  // left-looking pass (four columns per pass). L(j,j) = √|pivot| is kept; column j below the
+  // diagonal is scaled by D_j / L(j,j), which makes the border row ŷ = D L⁻¹ r.
+  double* linv = eqp_linv_.data();
+  for (int j = 0; j < nt; ++j) {
+    double* Gj = column(j);
+    // G(j:, j) - Σ_k D_k L(j,k) L(j:, k): - over the columns of H_FF, + over those of S
+    update_from_left_columns(G, G, j, ld, 0, std::min(j, nf), j, nt + 1, Gj);
+    if (j < nf) {
+      // [NUMERIC] the pivot test of factorize()
+      if (!(Gj[j] > 1e-14 * hmax)) return false;
+      const double ljj = std::sqrt(Gj[j]);
+      Gj[j] = ljj;
+      linv[j] = 1.0 / ljj;
+      for (int i = j + 1; i <= nt; ++i) Gj[i] *= linv[j];
+    } else {
+      double s_jj = 0.0;  // ‖L_F⁻¹n‖²: S's diagonal, the squared length of the row's normal in H's metric
+      for (int k = 0; k < nf; ++k) s_jj += column(k)[j] * column(k)[j];
+      update_from_left_columns<+1>(G, G, j, ld, nf, j, j, nt + 1, Gj);
+      // the pivot is -(squared distance of L_F⁻¹n from the span of the rows of W before it).
+      // [NUMERIC] below kDirectPivot of its length (the normal equations square the condition
+      // number) the working set is left to the Goldfarb–Idnani factorisation
+      if (!(-Gj[j] > kDirectPivot * s_jj)) return false;
+      const double ljj = std::sqrt(-Gj[j]);
+      Gj[j] = ljj;
+      linv[j] = 1.0 / ljj;
+      for (int i = j + 1; i <= nt; ++i) Gj[i] *= -linv[j];
+    }
+  }
+  // z = [x_F; -u_rows] = L⁻ᵀŷ (back substitution on the columns of L)
+  double* z = eqp_z_.data();
+  for (int j = nt - 1; j >= 0; --j) {
+    const double* Gj = column(j);
+    z[j] = (Gj[nt] - dot(Gj + j + 1, z + j + 1, nt - j - 1)) * linv[j];
+  }
+  double* ur = z + nf;
+  for (int i = 0; i < qr; ++i) ur[i] = -ur[i];
+  for (int r = 0; r < nf; ++r) x_[F[r]] = z[r];
+
+  // multipliers in W's order: the rows' from z; a bound's (sign σ, variable j) from row j of
+  // Hx + g = Σ u_i n_i, u = σ((Hx + g)_j - Σ_rows u_i n_ij) (H symmetric: its column j)
+  for (int i = 0; i < qr; ++i) u_[row_pos[i]] = ur[i];
+  for (int t = 0; t < qb; ++t) {
+    const Active& a = W_[bound_pos[t]];
+    const int j = a.k - m;
+    double grad = dot(H + static_cast<std::ptrdiff_t>(j) * n, x_.data(), n) + p.g[j];
+    const double* Cj = C + static_cast<std::ptrdiff_t>(j) * m;
+    for (int i = 0; i < qr; ++i) grad -= ur[i] * row_sign[i] * Cj[row_k[i]];
+    u_[bound_pos[t]] = a.sign * grad;
+  }
+  // dual feasibility (u ≥ 0 on the inequalities, as the full solve's start requires)
+  for (int w = 0; w < q; ++w) {
+    if (!std::isfinite(u_[w]) || (!W_[w].equality && u_[w] < 0.0)) return false;
+  }
+  if (!all_finite(x_.data(), n)) return false;
+  // primal feasibility: no constraint outside W violated, and W's rows hold (the normal equations
+  // lose accuracy there first). [NUMERIC] to a tenth of the scan's tolerance, scaled alike
+  Active add;
+  if (most_violated(p, add) != 0.0) return false;
+  const double tol = 0.1 * settings.feasibility_tol;
+  for (int i = 0; i < qr; ++i) {
+    const Active& a = W_[row_pos[i]];
+    const double sc = row_scale_[a.k];
+    const double b = rhs(p, a) * sc;
+    if (!(std::abs(a.sign * s_[a.k] * sc - b) <= tol * (1.0 + std::abs(b)))) return false;
+  }
+  return true;
+}
+
 void Solver::finish(const Problem& p, Status status, int iterations) {
   const int n = p.n(), m = p.m();
   Result& res = result_;
@@ -507,9 +746,11 @@ void Solver::finish(const Problem& p, Status status, int iterations) {
     if (status == Status::Optimal && a.equality && u_[j] < 0.0) {
       a.sign = -a.sign;
       u_[j] = -u_[j];
-      double* Rj = R_.data() + static_cast<std::ptrdiff_t>(j) * np_;
-      for (int i = 0; i <= j; ++i) Rj[i] = -Rj[i];
-      rinv_[j] = -rinv_[j];
+      if (factor_valid_) {  // R_ describes W (not after a direct solve)
+        double* Rj = R_.data() + static_cast<std::ptrdiff_t>(j) * np_;
+        for (int i = 0; i <= j; ++i) Rj[i] = -Rj[i];
+        rinv_[j] = -rinv_[j];
+      }
     }
     // Hx + g = Σ u_j n_j = Σ u_j sign_j c_j, and the contract's y = -u·sign
     const double y = -u_[j] * a.sign;
@@ -551,6 +792,7 @@ const Result& Solver::solve_padded(const Problem& p) {
   const int np = len<NP>(pad4(n));
   if (n > nmax_ || m > mmax_) resize(std::max(n, nmax_), std::max(m, mmax_));
   result_.warm_started = false;
+  result_.direct = false;
   if (!validate(p, false)) {
     reset();
     x_.setZero();
@@ -568,17 +810,23 @@ const Result& Solver::solve_padded(const Problem& p) {
                              (m == 0 || std::memcmp(C_seen_.data(), p.C.data(), cbytes) == 0);
   if (!same_matrices) {
     factor_valid_ = false;
-    if (!validate(p, true)) {
+    if (!validate(p, true) || !compute_row_scale(p)) {
       reset();
       x_.setZero();
       finish(p, Status::Invalid, 0);
       return result_;
     }
-    if (n > 0) std::memcpy(H_seen_.data(), p.H.data(), hbytes);
-    if (m > 0) std::memcpy(C_seen_.data(), p.C.data(), cbytes);
     n_ = n;
     m_ = m;
-    compute_row_scale(p);
+    compute_thresholds(p);
+    // the previous W may still be the optimal one: then no J is needed (Result::direct)
+    if (warm && !W_.empty() && solve_working_set_directly(p)) {
+      result_.warm_started = result_.direct = true;
+      finish(p, Status::Optimal, 0);
+      return result_;
+    }
+    if (n > 0) std::memcpy(H_seen_.data(), p.H.data(), hbytes);
+    if (m > 0) std::memcpy(C_seen_.data(), p.C.data(), cbytes);
     if (!factorize<NP>(p)) {
       reset();
       x_.setZero();
@@ -596,6 +844,7 @@ const Result& Solver::solve_padded(const Problem& p) {
         W_[j].equality = is_equality(p, W_[j].k);
       }
     }
+    compute_thresholds(p);
   }
   result_.warm_started = warm && !W_.empty();
 
@@ -616,52 +865,11 @@ const Result& Solver::solve_padded(const Problem& p) {
     drop<NP>(worst);
   }
 
-  // the thresholds of the scan, scaled by 1/‖c_i‖: side l of row i is violated when
-  // (l_i - c_iᵀx)/‖c_i‖ > tol (1 + |l_i|/‖c_i‖), i.e. when lo_i - c_iᵀx/‖c_i‖ > 0 (likewise u, lb, ub;
-  // an infinite side gives an infinite threshold and never passes)
-  {
-    const double tol = settings.feasibility_tol;
-    const double* sc = row_scale_.data();
-    for (int i = 0; i < m; ++i) {
-      const double ls = p.l[i] * sc[i], us = p.u[i] * sc[i];
-      lo_[i] = ls - tol * (1.0 + std::abs(ls));
-      hi_[i] = us + tol * (1.0 + std::abs(us));
-    }
-    for (int j = 0; j < n; ++j) {
-      lo_[m + j] = p.lb[j] - tol * (1.0 + std::abs(p.lb[j]));
-      hi_[m + j] = p.ub[j] + tol * (1.0 + std::abs(p.ub[j]));
-    }
-  }
   bool x_fresh = true;  // x_ and u_ were just computed from W, not accumulated by steps
   for (;;) {
     // choose the most violated constraint (violation scaled by 1/‖c_i‖)
     Active add;
-    double worst = 0.0;
-    if (m > 0) compute_s(p);
-    // the scaled excess of each constraint over its threshold (0 within it, 0 for members of W),
-    // in Eigen array expressions (packet max/min, no temporaries), then the first index of the largest
-    {
-      using Arr = Eigen::Map<Eigen::ArrayXd>;
-      using CArr = Eigen::Map<const Eigen::ArrayXd>;
-      double* cand = scan_.data();
-      const double *lo = lo_.data(), *hi = hi_.data();
-      const double *sv = s_.data(), *sc = row_scale_.data(), *x = x_.data();
-      if (m > 0) {
-        const auto v = CArr(sv, m) * CArr(sc, m);
-        Arr(cand, m) = (CArr(lo, m) - v).max(v - CArr(hi, m)).max(0.0) * CArr(free_.data(), m);
-      }
-      const CArr xa(x, n);
-      Arr(cand + m, n) = (CArr(lo + m, n) - xa).max(xa - CArr(hi + m, n)).max(0.0) * CArr(free_.data() + m, n);
-      const double best_value = m + n > 0 ? CArr(cand, m + n).maxCoeff() : 0.0;
-      if (best_value > 0.0) {
-        int best = 0;
-        while (cand[best] != best_value) ++best;
-        // the side: the upper one when its excess is the larger (the lower one on a tie)
-        const double v = best < m ? sv[best] * sc[best] : x[best - m];
-        add = {best, v - hi[best] > lo[best] - v ? -1 : 1, false};
-        worst = best_value;
-      }
-    }
+    const double worst = most_violated(p, add);
     if (worst == 0.0) {
       if (x_fresh) break;
       // recompute x and u from W to shed the rounding the steps accumulated, then check again

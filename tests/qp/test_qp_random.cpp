@@ -200,5 +200,104 @@ TEST(QpRandom, WarmStartReturnsTheColdAnswer) {
   EXPECT_LT(infeasible, sequences * 4);
 }
 
+// H and C drift, the working set mostly stays: the warm start takes the direct path (the previous
+// working set's own KKT system, Result::direct) on most steps, and every solve, direct or not,
+// agrees with a cold solve in x, the objective and every multiplier, with bounds, equalities and
+// duplicated rows in the working sets. (The direct path refuses what it cannot certify, so a wrong
+// multiplier there shows as too few direct solves: the counts below are part of the test.)
+TEST(QpRandom, DirectWarmStartOnNewMatricesAgreesWithColdSolves) {
+  std::mt19937_64 rng(2026);
+  Solver warm, cold;
+  const int sequences = scaled(40);
+  int solves = 0, direct = 0, with_bounds = 0, with_equalities = 0;
+  for (int sq = 0; sq < sequences; ++sq) {
+    RandomSpec s;
+    s.n = uniform_int(rng, 3, 40);
+    s.m = uniform_int(rng, 1, 3 * s.n);
+    s.active_rows = std::min(s.m, uniform_int(rng, 1, s.n / 2 + 1));
+    s.active_bounds = uniform_int(rng, 0, s.n - s.active_rows);
+    s.equalities = uniform_int(rng, 0, 1) ? std::min(2, s.active_rows) : 0;
+    s.duplicates = sq % 4 == 0 ? 2 : 0;
+    s.degenerate = 0.0;
+    Generated gen = random_qp(rng, s);
+    Problem& p = gen.p;
+    const MatrixXd H0 = p.H, C0 = p.C;
+    MatrixXd E = MatrixXd::Random(p.n(), p.n());
+    const MatrixXd dH = 0.02 * E * E.transpose() / p.n();
+    const MatrixXd dC = 0.01 * MatrixXd::Random(p.m(), p.n());
+    warm.reset();
+    for (int step = 0; step < 30; ++step) {
+      const double t = 0.05 * step;
+      p.H = H0 + (1.0 - std::cos(t)) * dH;
+      p.C = C0 + std::sin(t) * dC;
+      const Result rw = warm.solve(p);
+      cold.reset();
+      const Result& rc = cold.solve(p);
+      ASSERT_EQ(rc.status, Status::Optimal) << "sequence " << sq << " step " << step;
+      ASSERT_EQ(rw.status, Status::Optimal) << "sequence " << sq << " step " << step;
+      ++solves;
+      if (rw.direct) {
+        ++direct;
+        EXPECT_TRUE(rw.warm_started);
+        EXPECT_EQ(rw.iterations, 0);
+        with_bounds += rw.active_bounds > 0;
+        with_equalities += s.equalities > 0;
+      }
+      const double xs = 1.0 + rc.x.lpNorm<Eigen::Infinity>();
+      const double ys = 1.0 + std::max(rc.y_rows.lpNorm<Eigen::Infinity>(), rc.y_bounds.lpNorm<Eigen::Infinity>());
+      EXPECT_LT((rw.x - rc.x).lpNorm<Eigen::Infinity>(), 1e-9 * xs) << "sequence " << sq << " step " << step;
+      EXPECT_NEAR(rw.objective, rc.objective, 1e-9 * (1.0 + std::abs(rc.objective)));
+      EXPECT_LT((rw.y_rows - rc.y_rows).lpNorm<Eigen::Infinity>(), 1e-8 * ys) << "sequence " << sq << " step " << step;
+      EXPECT_LT((rw.y_bounds - rc.y_bounds).lpNorm<Eigen::Infinity>(), 1e-8 * ys)
+          << "sequence " << sq << " step " << step;
+      EXPECT_LT(kkt_residual(p, rw).worst(), 1e-9) << "sequence " << sq << " step " << step;
+    }
+  }
+  // the first solve of each sequence is cold, and a changed working set takes the full path
+  // (at scale 1: 1,053 of 1,200 direct, 867 of them with bounds in W)
+  EXPECT_GT(direct, solves * 3 / 4);
+  EXPECT_GT(with_bounds, direct / 2);
+  EXPECT_GT(with_equalities, 0);
+}
+
+// NaN or ±∞ anywhere in the data is `invalid`, and leaves no working set behind; finite entries
+// too large to square (1e200) are valid.
+TEST(QpRandom, NonFiniteDataIsInvalidAndHugeFiniteRowsAreNot) {
+  std::mt19937_64 rng(7);
+  RandomSpec s;
+  s.n = 6;
+  s.m = 8;
+  s.active_rows = 2;
+  s.active_bounds = 1;
+  const Generated gen = random_qp(rng, s);
+  Solver solver;
+  ASSERT_EQ(solver.solve(gen.p).status, Status::Optimal);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const double bad : {nan, kInf, -kInf}) {
+    for (int where = 0; where < 3; ++where) {
+      Problem p = gen.p;
+      if (where == 0) p.H(2, 3) = bad;
+      if (where == 1) p.C(5, 1) = bad;
+      if (where == 2) p.g[4] = bad;
+      EXPECT_EQ(solver.solve(p).status, Status::Invalid) << "value " << bad << " in part " << where;
+      EXPECT_TRUE(solver.result().active.empty());
+      // the next solve is cold and right
+      const Result& r = solver.solve(gen.p);
+      EXPECT_EQ(r.status, Status::Optimal);
+      EXPECT_FALSE(r.warm_started);
+    }
+  }
+  // a row scaled by 1e200 is the same constraint: the same x
+  Problem big = gen.p;
+  big.C.row(3) *= 1e200;
+  big.l[3] *= 1e200;
+  big.u[3] *= 1e200;
+  solver.reset();
+  const Result& r = solver.solve(big);
+  ASSERT_EQ(r.status, Status::Optimal);
+  Solver fresh;
+  EXPECT_LT((r.x - fresh.solve(gen.p).x).lpNorm<Eigen::Infinity>(), 1e-9);
+}
+
 }  // namespace
 }  // namespace duet::qp::testing

@@ -69,6 +69,9 @@ struct Result {
   // reserved by Solver::resize)
   std::vector<int> active;
   bool warm_started = false;  // the solve began from the previous working set
+  // H or C had changed and the previous working set's own equality-constrained problem gave the
+  // optimum directly (no J = L⁻ᵀQ built, iterations = 0); see docs/qp.md "Warm start"
+  bool direct = false;
 };
 
 class Solver {
@@ -101,7 +104,7 @@ class Solver {
   bool validate(const Problem& p, bool check_matrices) const;
   bool is_equality(const Problem& p, int k) const;
   template <int NP> bool factorize(const Problem& p);  // L Lᵀ = H, J = L⁻ᵀ
-  void compute_row_scale(const Problem& p);   // 1/‖c_i‖
+  bool compute_row_scale(const Problem& p);   // 1/‖c_i‖; false for a NaN or ±∞ in C
   double normal_dot(const Problem& p, const Active& a, const double* v) const;  // nᵀv
   double rhs(const Problem& p, const Active& a) const;                           // b
   template <int NP> void compute_d(const Problem& p, const Active& a);           // d = Jᵀn
@@ -111,6 +114,9 @@ class Solver {
   template <int NP> void readd_working_set(const Problem& p);  // warm start on new H, C
   template <int NP> void primal_dual_from_working_set(const Problem& p);  // x, u on W (EQP)
   void compute_s(const Problem& p);           // s = C x
+  void compute_thresholds(const Problem& p);  // lo_, hi_
+  double most_violated(const Problem& p, Active& add);  // s = C x and the scan; 0 when none is violated
+  bool solve_working_set_directly(const Problem& p);    // Result::direct
   void finish(const Problem& p, Status s, int iterations);
 
   Result result_;
@@ -136,6 +142,12 @@ class Solver {
   VectorXd free_;             // m + n: 1 outside the working set, 0 in it
   std::vector<Active> W_;            // the working set, capacity n
   std::vector<Active> W_old_;        // scratch for readd_working_set
+  // solve_working_set_directly: G = [H_FF N_F; N_Fᵀ 0] with its border row, overwritten by L of
+  // G = L D Lᵀ; 1/L(j,j); z = [x_F; -u_rows]
+  VectorXd eqp_G_, eqp_linv_, eqp_z_;
+  std::vector<int> eqp_free_, eqp_row_pos_, eqp_bound_pos_;  // F; the positions in W of its rows, its bounds
+  std::vector<int> eqp_row_k_;  // the rows of W: their index in C and side
+  VectorXd eqp_row_sign_;
 };
 
 }  // namespace duet::qp
