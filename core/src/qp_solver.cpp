@@ -657,8 +657,9 @@ bool Solver::solve_working_set_directly(const Problem& p) {
       linv[j] = 1.0 / ljj;
       for (int i = j + 1; i <= nt; ++i) Gj[i] *= linv[j];
     } else {
-      double s_jj = 0.0;  // ‖L_F⁻¹n‖²: S's diagonal, the squared length of the row's normal in H's metric
-      for (int k = 0; k < nf; ++k) s_jj += column(k)[j] * column(k)[j];
+      // G(j,j) = 0 less Σ_{k<nf} L(j,k)² = ‖L_F⁻¹n‖²: S's diagonal, the squared length of the
+      // row's normal in H's metric
+      const double s_jj = -Gj[j];
       update_from_left_columns<+1>(G, G, j, ld, nf, j, j, nt + 1, Gj);
       // the pivot is -(squared distance of L_F⁻¹n from the span of the rows of W before it).
       // [NUMERIC] below kDirectPivot of its length (the normal equations square the condition
