@@ -87,7 +87,7 @@ void run_bench(bool as_json, std::uint64_t seed) {
   constexpr int kCold = 500, kSteps = 1000;
   // reference in the same run: an Eigen LLT of the same 19×19 H and one solve
   std::vector<double> llt_us, cold_us, warm_us, drift_us, cold_iterations;
-  int changes_warm = 0, changes_drift = 0, optimal = 0, total = 0;
+  int changes_warm = 0, changes_drift = 0, direct_drift = 0, optimal = 0, total = 0;
   double active_sum = 0.0;
   {
     qp::Solver solver(IkShapedQp::kN, IkShapedQp::kRows);
@@ -121,6 +121,7 @@ void run_bench(bool as_json, std::uint64_t seed) {
       const qp::Result& r = solver.solve(gen.problem());
       (drift ? drift_us : warm_us).push_back(microseconds(Clock::now() - t0));
       optimal += r.status == qp::Status::Optimal;
+      direct_drift += drift && r.direct;
       ++total;
       std::vector<int> active = r.active;
       std::sort(active.begin(), active.end());
@@ -144,6 +145,7 @@ void run_bench(bool as_json, std::uint64_t seed) {
     j["cold_mean_active"] = mean_active;
     j["warm_active_set_change_percent"] = 100.0 * changes_warm / (kSteps - 1);
     j["drift_active_set_change_percent"] = 100.0 * changes_drift / (kSteps - 1);
+    j["drift_direct_percent"] = 100.0 * direct_drift / kSteps;
     j["optimal"] = optimal;
     j["solves"] = total;
     std::printf("%s\n", j.dump().c_str());
@@ -155,8 +157,8 @@ void run_bench(bool as_json, std::uint64_t seed) {
               cold.median, cold.p99, iters.median, mean_active);
   std::printf("  warm   %4d-step sequence median %7.2f us   p99 %7.2f us   (active set changed on %.1f%% of steps)\n",
               kSteps, warm.median, warm.p99, 100.0 * changes_warm / (kSteps - 1));
-  std::printf("  drift  %4d-step sequence median %7.2f us   p99 %7.2f us   (H and C drift too; changes %.1f%%)\n", kSteps,
-              drift.median, drift.p99, 100.0 * changes_drift / (kSteps - 1));
+  std::printf("  drift  %4d-step sequence median %7.2f us   p99 %7.2f us   (H and C drift too; changes %.1f%%, direct %.1f%%)\n",
+              kSteps, drift.median, drift.p99, 100.0 * changes_drift / (kSteps - 1), 100.0 * direct_drift / kSteps);
   std::printf("  reference: Eigen LLT of H + one solve, median %.2f us\n", llt.median);
   std::printf("  %d of %d solves optimal\n", optimal, total);
 }
