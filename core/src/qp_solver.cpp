@@ -820,9 +820,11 @@ const Result& Solver::solve_padded(const Problem& p) {
     n_ = n;
     m_ = m;
     compute_thresholds(p);
-    // the previous W may still be the optimal one: then no J is needed (Result::direct)
-    if (warm && !W_.empty() && solve_working_set_directly(p)) {
-      result_.warm_started = result_.direct = true;
+    // the previous W (empty too: the unconstrained minimum) may still be the optimal one: then no
+    // J is needed (Result::direct)
+    if (warm && solve_working_set_directly(p)) {
+      result_.direct = true;
+      result_.warm_started = !W_.empty();
       finish(p, Status::Optimal, 0);
       return result_;
     }

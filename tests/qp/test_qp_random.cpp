@@ -238,7 +238,7 @@ TEST(QpRandom, DirectWarmStartOnNewMatricesAgreesWithColdSolves) {
       ++solves;
       if (rw.direct) {
         ++direct;
-        EXPECT_TRUE(rw.warm_started);
+        EXPECT_EQ(rw.warm_started, !rw.active.empty());
         EXPECT_EQ(rw.iterations, 0);
         with_bounds += rw.active_bounds > 0;
         with_equalities += s.equalities > 0;

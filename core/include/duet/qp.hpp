@@ -69,8 +69,9 @@ struct Result {
   // reserved by Solver::resize)
   std::vector<int> active;
   bool warm_started = false;  // the solve began from the previous working set
-  // H or C had changed and the previous working set's own equality-constrained problem gave the
-  // optimum directly (no J = L⁻ᵀQ built, iterations = 0); see docs/qp.md "Warm start"
+  // H or C had changed and the previous working set's own equality-constrained problem (for an
+  // empty one, the unconstrained minimum) gave the optimum directly: no J = L⁻ᵀQ built,
+  // iterations = 0; see docs/qp.md "Warm start"
   bool direct = false;
 };
 
