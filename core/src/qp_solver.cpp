@@ -14,6 +14,10 @@
 // is instantiated per np up to 32, so the loops over J's columns have compile-time trip counts; the
 // kernels are plain loops on raw columns (axpy form, dot products with four accumulators), with no
 // dynamic-size temporaries.
+//
+// A warm start on a new H or C first tries the previous W as it is (solve_working_set_directly):
+// its own KKT system, factorised once, without J; only when that answer fails the KKT checks does
+// the solve build J and R and re-add W.
 
 #include <algorithm>
 #include <cmath>
