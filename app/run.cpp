@@ -486,13 +486,22 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
       };
       pose6(sa.X), pose6(X_des_B), pose6(ik.X_ref_primary()), pose6(ik.X_ref_secondary()), pose6(X_A), pose6(X_B);
       log.values(err_ref), log.values(err_plant), log.values(margin_ref), log.values(margin_plant);
-      log.value(static_cast<int>(rep.status));
-      log.value(static_cast<int>(rep.outcome));
-      log.value(rep.iterations);
-      log.value(rep.active_rows + rep.active_bounds);
-      if (opt.timing) {
-        log.value(rep.solve_time_us);
-        log.value(rep.cycle_time_us);
+      if (skipped) {
+        // no controller ran: the IK's report is the previous cycle's, so none of it is logged
+        for (const int none : {-1, -1, 0, -1}) log.value(none);
+        if (opt.timing) {
+          log.value(0.0);
+          log.value(0.0);
+        }
+      } else {
+        log.value(static_cast<int>(rep.status));
+        log.value(static_cast<int>(rep.outcome));
+        log.value(rep.iterations);
+        log.value(rep.active_rows + rep.active_bounds);
+        if (opt.timing) {
+          log.value(rep.solve_time_us);
+          log.value(rep.cycle_time_us);
+        }
       }
       log.value(static_cast<int>(fault));
       log.value(static_cast<int>(reaction));

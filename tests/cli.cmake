@@ -52,6 +52,11 @@ duet_scenario_variant(e1_constrained_push e1_tracking_constrained.yaml duration=
 # 5 control cycles lost: the plant holds the last torque
 duet_scenario_variant(e1_constrained_skipped_cycles e1_tracking_constrained.yaml duration=23
   "faults.skip={start: 10, cycles: 5}" "expect.4=faults.skipped_cycles == 5")
+# and their log rows carry no QP figures of the cycle before
+add_test(NAME cli.skipped_cycles_log
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/skipped_cycles_log.sh $<TARGET_FILE:duet>
+          ${CMAKE_SOURCE_DIR}/scenarios/e1_tracking_constrained.yaml ${DUET_SCENARIO_RUNS}/skipped_cycles_log)
+set_tests_properties(cli.skipped_cycles_log PROPERTIES TIMEOUT 300)
 # the right shoulder pitch delivers a tenth of its T-N curve: the run completes, the cuts are counted
 duet_scenario_variant(e1_constrained_weak_shoulder e1_tracking_constrained.yaml duration=13
   "faults.weak_actuator={joints: [r_shoulder_pitch], scale: 0.1}"
