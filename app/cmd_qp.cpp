@@ -56,12 +56,13 @@ void run_solve(const std::vector<std::string>& args, bool as_json, bool cold, in
       j["active_bounds"] = r.active_bounds;
       j["iterations"] = r.iterations;
       j["warm_started"] = r.warm_started;
+      j["direct"] = r.direct;
       j["solve_us"] = us;
       std::printf("%s\n", j.dump().c_str());
     } else {
       std::printf("%s: n=%d m=%d  %s  objective %.10g  iterations %d  active %d rows + %d bounds%s  %.1f us\n",
                   q.where.c_str(), p.n(), p.m(), std::string(qp::to_string(r.status)).c_str(), r.objective, r.iterations,
-                  r.active_rows, r.active_bounds, r.warm_started ? " (warm)" : "", us);
+                  r.active_rows, r.active_bounds, r.direct ? " (warm, direct)" : (r.warm_started ? " (warm)" : ""), us);
       if (p.n() <= 12 && r.status != qp::Status::Invalid && r.status != qp::Status::NumericalFailure) {
         std::printf("  x =");
         for (Eigen::Index i = 0; i < r.x.size(); ++i) std::printf(" %.10g", r.x[i]);
