@@ -260,6 +260,39 @@ TEST(QpRandom, DirectWarmStartOnNewMatricesAgreesWithColdSolves) {
   EXPECT_GT(with_equalities, 0);
 }
 
+// Two active rows at an angle θ: the direct path takes them while their distance in H's metric is
+// well above kDirectPivot's 1e-3 of their length (θ = 1e-1), leaves them to the Goldfarb–Idnani
+// factorisation below it (θ = 1e-4: 1.4e-4 of the length), and either way the answer is x*.
+TEST(QpRandom, NearlyParallelRowsInTheWorkingSetGoTheFullWay) {
+  for (const double theta : {1e-1, 1e-4}) {
+    Problem p(3, 2);
+    p.H = Eigen::Vector3d(2.0, 1.0, 3.0).asDiagonal();
+    p.C.row(0) << 1.0, 0.0, 0.0;
+    p.C.row(1) << std::cos(theta), std::sin(theta), 0.0;
+    // both upper sides bind at x* = (1, 0.5, 0) with multipliers y = (1, 1): Hx* + g + Cᵀy = 0.
+    // The change of H below moves y to (0.9, 1): the working set stays.
+    const Eigen::Vector3d x_star(1.0, 0.5, 0.0);
+    p.u = p.C * x_star;
+    p.g = -(p.H * x_star + p.C.transpose() * Eigen::Vector2d(1.0, 1.0));
+    Solver warm;
+    ASSERT_EQ(warm.solve(p).status, Status::Optimal);
+    ASSERT_EQ(warm.result().active_rows, 2) << "theta " << theta;
+    p.H(0, 0) = 2.1;  // new H: the next solve is a warm start on changed matrices
+    const Result rw = warm.solve(p);
+    Solver cold;
+    const Result& rc = cold.solve(p);
+    ASSERT_EQ(rw.status, Status::Optimal);
+    ASSERT_EQ(rc.status, Status::Optimal);
+    EXPECT_EQ(rw.direct, theta > 1e-3) << "theta " << theta;
+    EXPECT_TRUE(rw.warm_started);
+    EXPECT_LT((rw.x - x_star).lpNorm<Eigen::Infinity>(), 1e-9) << "theta " << theta;
+    EXPECT_LT((rw.x - rc.x).lpNorm<Eigen::Infinity>(), 1e-9) << "theta " << theta;
+    EXPECT_NEAR(rw.y_rows[0], 0.9, 1e-6) << "theta " << theta;
+    EXPECT_NEAR(rw.y_rows[1], 1.0, 1e-6) << "theta " << theta;
+    EXPECT_LT(kkt_residual(p, rw).worst(), 1e-9) << "theta " << theta;
+  }
+}
+
 // NaN or ±∞ anywhere in the data is `invalid`, and leaves no working set behind; finite entries
 // too large to square (1e200) are valid.
 TEST(QpRandom, NonFiniteDataIsInvalidAndHugeFiniteRowsAreNot) {
