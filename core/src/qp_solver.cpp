@@ -575,10 +575,11 @@ double Solver::most_violated(const Problem& p, Active& add) {
 // solved by one factorisation G = L D Lᵀ: the Cholesky factor of H_FF, then that of the Schur
 // complement N_Fᵀ H_FF⁻¹ N_F (the range-space method); the bounds' multipliers come from the rows
 // of Hx + g = N u that F does not cover. When every inequality of W has u ≥ 0, W's rows hold
-// (residual within the scan's tolerance) and the scan finds no violated constraint, (x, u)
+// (to a tenth of the scan's tolerance) and the scan finds no violated constraint, (x, u)
 // satisfies the KKT conditions: it is the optimum, for O((n_F + q_r)³/6) work instead of J = L⁻ᵀ and
 // q reflections of it. Otherwise (or on a nearly dependent row, a tiny pivot, an unbounded side)
-// false: nothing the solve needs was changed but x_ and u_, which it recomputes.
+// false: nothing the solve needs was changed but x_, u_, s_ and W's equality flags, which it
+// recomputes.
 bool Solver::solve_working_set_directly(const Problem& p) {
   const int n = p.n(), m = p.m();
   const int q = static_cast<int>(W_.size());
