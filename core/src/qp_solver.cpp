@@ -241,13 +241,12 @@ void Solver::reset() {
   keep_working_set_ = false;
 }
 
-bool Solver::validate(const Problem& p, bool check_matrices) const {
+// sizes, g finite, l ≤ u and lb ≤ ub (H's and C's finiteness are checked only when they changed)
+bool Solver::validate(const Problem& p) const {
   const int n = p.n(), m = p.m();
   if (p.H.cols() != n || p.g.size() != n || p.lb.size() != n || p.ub.size() != n) return false;
   if ((m > 0 && p.C.cols() != n) || p.l.size() != m || p.u.size() != m) return false;
   if (!all_finite(p.g.data(), n)) return false;
-  // (C's finiteness is checked by compute_row_scale, in its pass over C)
-  if (check_matrices && !all_finite(p.H.data(), p.H.size())) return false;
   // l ≤ u (false for a NaN), l < +∞, u > -∞, and the same for the bounds (packet comparisons)
   const auto sides_ok = [](const VectorXd& lo, const VectorXd& hi) {
     const auto l = lo.array(), u = hi.array();
@@ -799,7 +798,7 @@ const Result& Solver::solve_padded(const Problem& p) {
   if (n > nmax_ || m > mmax_) resize(std::max(n, nmax_), std::max(m, mmax_));
   result_.warm_started = false;
   result_.direct = false;
-  if (!validate(p, false)) {
+  if (!validate(p)) {
     reset();
     x_.setZero();
     finish(p, Status::Invalid, 0);
@@ -816,7 +815,8 @@ const Result& Solver::solve_padded(const Problem& p) {
                              (m == 0 || std::memcmp(C_seen_.data(), p.C.data(), cbytes) == 0);
   if (!same_matrices) {
     factor_valid_ = false;
-    if (!validate(p, true) || !compute_row_scale(p)) {
+    // new matrices: H finite, and C in compute_row_scale's pass over it (the rest was validated)
+    if (!all_finite(p.H.data(), p.H.size()) || !compute_row_scale(p)) {
       reset();
       x_.setZero();
       finish(p, Status::Invalid, 0);

@@ -102,7 +102,7 @@ class Solver {
   // The solve is instantiated for the padded size NP = n rounded up to a multiple of 4 (4 ... 32),
   // so that the loops over J's columns have compile-time trip counts; NP = 0 is the run-time size.
   template <int NP> const Result& solve_padded(const Problem& p);
-  bool validate(const Problem& p, bool check_matrices) const;
+  bool validate(const Problem& p) const;
   bool is_equality(const Problem& p, int k) const;
   template <int NP> bool factorize(const Problem& p);  // L Lᵀ = H, J = L⁻ᵀ
   bool compute_row_scale(const Problem& p);   // 1/‖c_i‖; false for a NaN or ±∞ in C
