@@ -181,6 +181,64 @@ inline void gemv_t(const double* A, int np, const double* x, double* y) {
   }
 }
 
+// Two doubles in one SSE2 register (GCC/Clang vector extension): the row-blocked product C·x keeps
+// its accumulators in registers, which the axpy form above cannot for C's 50-odd rows
+using Pack = double __attribute__((vector_size(16)));
+inline Pack load_pack(const double* a) {
+  Pack v;
+  std::memcpy(&v, a, sizeof v);
+  return v;
+}
+inline void store_pack(double* a, Pack v) { std::memcpy(a, &v, sizeof v); }
+inline Pack broadcast(double a) { return Pack{a, a}; }
+inline Pack max_pack(Pack a, Pack b) { return a > b ? a : b; }
+
+// The largest scaled excess among the rows seen so far, per lane, and the row it belongs to (the
+// first one on a tie: a lane takes a new row only when it is strictly larger)
+struct ScanBest {
+  Pack value = {0.0, 0.0};
+  Pack row = {-1.0, -1.0};
+};
+
+// The scan's rows i0 … i0 + 2B - 1 in one pass: s = C x with 2B accumulators in B registers over
+// all n columns (C column-major, leading dimension m), then the scaled excess of each row over its
+// thresholds, max(lo - s/‖c‖, s/‖c‖ - hi, 0)·free, folded into `best`.
+template <int B>
+inline void scan_rows(const double* C, int m, int n, const double* x, const double* scale, const double* lo,
+                      const double* hi, const double* free, double* s, int i0, ScanBest& best) {
+  Pack acc[B];
+#pragma GCC unroll 16
+  for (int k = 0; k < B; ++k) acc[k] = broadcast(0.0);
+  const double* Ci = C + i0;
+  for (int c = 0; c < n; ++c) {
+    const Pack xc = broadcast(x[c]);
+    const double* Cc = Ci + static_cast<std::ptrdiff_t>(c) * m;
+#pragma GCC unroll 16
+    for (int k = 0; k < B; ++k) acc[k] += xc * load_pack(Cc + 2 * k);
+  }
+#pragma GCC unroll 16
+  for (int k = 0; k < B; ++k) {
+    const int i = i0 + 2 * k;
+    store_pack(s + i, acc[k]);
+    const Pack v = acc[k] * load_pack(scale + i);
+    const Pack excess = max_pack(max_pack(load_pack(lo + i) - v, v - load_pack(hi + i)), broadcast(0.0));
+    const Pack e = excess * load_pack(free + i);
+    const auto larger = e > best.value;
+    best.value = larger ? e : best.value;
+    best.row = larger ? Pack{double(i), double(i + 1)} : best.row;
+  }
+}
+
+// The rows of the scan in blocks of 2B rows; a last partial block is taken as the block that ends at
+// row m (its first rows computed twice, to the same bits). Needs m ≥ 2B.
+template <int B>
+inline void scan_row_blocks(const double* C, int m, int n, const double* x, const double* scale, const double* lo,
+                            const double* hi, const double* free, double* s, ScanBest& best) {
+  int i = 0;
+  for (; i + 2 * B <= m; i += 2 * B) scan_rows<B>(C, m, n, x, scale, lo, hi, free, s, i, best);
+  if (i < m) scan_rows<B>(C, m, n, x, scale, lo, hi, free, s, m - 2 * B, best);
+}
+
 // r = R⁻¹ r for the q×q upper triangular R (leading dimension ld, 1/diagonal in rinv), in place
 inline void back_substitute(const double* R, int ld, const double* rinv, int q, double* r) {
   for (int j = q - 1; j >= 0; --j) {
@@ -213,7 +271,6 @@ void Solver::resize(int n, int m) {
   w_.setZero(npmax);
   g_.setZero(npmax);
   hv_.setZero(npmax);
-  scan_.resize(mmax_ + nmax_);
   W_.reserve(nmax_);
   W_old_.reserve(nmax_);
   lo_.resize(mmax_ + nmax_);
@@ -513,11 +570,6 @@ void Solver::primal_dual_from_working_set(const Problem& p) {
   back_substitute(R, np, rinv_.data(), q, u_.data());
 }
 
-void Solver::compute_s(const Problem& p) {
-  const int n = p.n(), m = p.m();
-  gemv<0>(p.C.data(), m, m, 0, n, x_.data(), s_.data());
-}
-
 // The thresholds of the scan, scaled by 1/‖c_i‖: side l of row i is violated when
 // (l_i - c_iᵀx)/‖c_i‖ > tol (1 + |l_i|/‖c_i‖), i.e. when lo_i - c_iᵀx/‖c_i‖ > 0 (likewise u, lb, ub;
 // an infinite side gives an infinite threshold and never passes).
@@ -537,30 +589,62 @@ void Solver::compute_thresholds(const Problem& p) {
 }
 
 // The most violated constraint outside W (violation scaled by 1/‖c_i‖) in `add`, and its scaled
-// excess over the threshold; 0 when x satisfies every constraint.
+// excess over the threshold; 0 when x satisfies every constraint. Computes s = C x on the way.
 double Solver::most_violated(const Problem& p, Active& add) {
   const int n = p.n(), m = p.m();
-  if (m > 0) compute_s(p);
-  // the scaled excess of each constraint over its threshold (0 within it, 0 for members of W), in
-  // Eigen array expressions (packet max/min, no temporaries), then the first index of the largest
-  using Arr = Eigen::Map<Eigen::ArrayXd>;
-  using CArr = Eigen::Map<const Eigen::ArrayXd>;
-  double* cand = scan_.data();
-  const double *lo = lo_.data(), *hi = hi_.data();
-  const double *sv = s_.data(), *sc = row_scale_.data(), *x = x_.data();
-  if (m > 0) {
-    const auto v = CArr(sv, m) * CArr(sc, m);
-    Arr(cand, m) = (CArr(lo, m) - v).max(v - CArr(hi, m)).max(0.0) * CArr(free_.data(), m);
+  const double *lo = lo_.data(), *hi = hi_.data(), *fr = free_.data();
+  const double *sc = row_scale_.data(), *x = x_.data();
+  double* sv = s_.data();
+  // rows: s = C x and the excess over the thresholds (0 within them, 0 for members of W) in one
+  // row-blocked pass; 26 rows per block (13 registers of accumulators), 8 or 2 for fewer rows
+  ScanBest rows;
+  const double* C = p.C.data();
+  if (m >= 26) {
+    scan_row_blocks<13>(C, m, n, x, sc, lo, hi, fr, sv, rows);
+  } else if (m >= 8) {
+    scan_row_blocks<4>(C, m, n, x, sc, lo, hi, fr, sv, rows);
+  } else if (m >= 2) {
+    scan_row_blocks<1>(C, m, n, x, sc, lo, hi, fr, sv, rows);
+  } else if (m == 1) {
+    sv[0] = dot(C, x, n);  // C is 1×n: its row is contiguous
+    const double v = sv[0] * sc[0];
+    rows.value[0] = std::max(std::max(lo[0] - v, v - hi[0]), 0.0) * fr[0];
+    rows.row[0] = 0.0;
   }
-  const CArr xa(x, n);
-  Arr(cand + m, n) = (CArr(lo + m, n) - xa).max(xa - CArr(hi + m, n)).max(0.0) * CArr(free_.data() + m, n);
-  const double best_value = m + n > 0 ? CArr(cand, m + n).maxCoeff() : 0.0;
+  // the larger lane (the lower row on a tie)
+  const int lane = rows.value[1] > rows.value[0] || (rows.value[1] == rows.value[0] && rows.row[1] < rows.row[0]);
+  double best_value = rows.value[lane];
+  int k = static_cast<int>(rows.row[lane]);
+  // bounds: the same with s = x and no scale, pairs of variables (the last pair ends at n)
+  if (n >= 2) {
+    ScanBest bounds;
+    const double *lb = lo + m, *ub = hi + m, *fb = fr + m;
+    const auto scan_pair = [&](int j) {
+      const Pack v = load_pack(x + j);
+      const Pack e = max_pack(max_pack(load_pack(lb + j) - v, v - load_pack(ub + j)), broadcast(0.0)) * load_pack(fb + j);
+      const auto larger = e > bounds.value;
+      bounds.value = larger ? e : bounds.value;
+      bounds.row = larger ? Pack{double(j), double(j + 1)} : bounds.row;
+    };
+    int j = 0;
+    for (; j + 2 <= n; j += 2) scan_pair(j);
+    if (j < n) scan_pair(n - 2);
+    const int b = bounds.value[1] > bounds.value[0] || (bounds.value[1] == bounds.value[0] && bounds.row[1] < bounds.row[0]);
+    if (bounds.value[b] > best_value) {  // a row wins a tie
+      best_value = bounds.value[b];
+      k = m + static_cast<int>(bounds.row[b]);
+    }
+  } else if (n == 1) {
+    const double e = std::max(std::max(lo[m] - x[0], x[0] - hi[m]), 0.0) * fr[m];
+    if (e > best_value) {
+      best_value = e;
+      k = m;
+    }
+  }
   if (!(best_value > 0.0)) return 0.0;
-  int best = 0;
-  while (cand[best] != best_value) ++best;
   // the side: the upper one when its excess is the larger (the lower one on a tie)
-  const double v = best < m ? sv[best] * sc[best] : x[best - m];
-  add = {best, v - hi[best] > lo[best] - v ? -1 : 1, false};
+  const double v = k < m ? sv[k] * sc[k] : x[k - m];
+  add = {k, v - hi[k] > lo[k] - v ? -1 : 1, false};
   return best_value;
 }
 

@@ -114,7 +114,6 @@ class Solver {
   template <int NP> void drop(int pos);               // remove W[pos], re-triangularise R, rotate J
   template <int NP> void readd_working_set(const Problem& p);  // warm start on new H, C
   template <int NP> void primal_dual_from_working_set(const Problem& p);  // x, u on W (EQP)
-  void compute_s(const Problem& p);           // s = C x
   void compute_thresholds(const Problem& p);  // lo_, hi_
   double most_violated(const Problem& p, Active& add);  // s = C x and the scan; 0 when none is violated
   bool solve_working_set_directly(const Problem& p);    // Result::direct
@@ -138,7 +137,6 @@ class Solver {
   VectorXd x_, s_, d_, z_, r_, u_, v_, w_, g_;  // iterate, C x, Jᵀn, step, R⁻¹d, multipliers, scratch, g
   VectorXd hv_;               // the Householder vector of the pending add (scaled)
   double hbeta_ = 0.0, hscale_ = 1.0, hsigma_ = 0.0;  // its β, scale and ‖d₂‖/scale
-  VectorXd scan_;             // m + n: the scaled excess of each constraint over its threshold
   VectorXd lo_, hi_;          // m + n: the scan's thresholds, l/‖c‖ - tol(1 + |l|/‖c‖), u/‖c‖ + ...
   VectorXd free_;             // m + n: 1 outside the working set, 0 in it
   std::vector<Active> W_;            // the working set, capacity n
