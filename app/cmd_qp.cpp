@@ -87,7 +87,7 @@ Figure summarize(std::vector<double> v) {
 void run_bench(bool as_json, std::uint64_t seed) {
   constexpr int kCold = 500, kSteps = 1000;
   // reference in the same run: an Eigen LLT of the same 19×19 H and one solve
-  std::vector<double> llt_us, cold_us, warm_us, drift_us, cold_iterations;
+  std::vector<double> llt_us, cold_us, warm_us, told_us, drift_us, cold_iterations;
   int changes_warm = 0, changes_drift = 0, direct_drift = 0, optimal = 0, total = 0;
   double active_sum = 0.0;
   {
@@ -111,19 +111,25 @@ void run_bench(bool as_json, std::uint64_t seed) {
       ++total;
     }
   }
-  for (int pass = 0; pass < 2; ++pass) {
-    const bool drift = pass == 1;
+  // pass 0: warm, the solver comparing H and C with the previous ones; pass 1: the same sequence with
+  // the caller saying only the vectors changed (Solver::Changes::vectors_only); pass 2: drift
+  for (int pass = 0; pass < 3; ++pass) {
+    const bool drift = pass == 2, told = pass == 1;
+    const auto changes = told ? qp::Solver::Changes::vectors_only : qp::Solver::Changes::detect;
+    std::vector<double>& times = drift ? drift_us : (told ? told_us : warm_us);
     IkShapedQp gen(seed);
     qp::Solver solver(IkShapedQp::kN, IkShapedQp::kRows);
     std::vector<int> previous;
     for (int step = 0; step < kSteps; ++step) {
       gen.step(drift);
+      // the first solve is cold: nothing to promise about
       const auto t0 = Clock::now();
-      const qp::Result& r = solver.solve(gen.problem());
-      (drift ? drift_us : warm_us).push_back(microseconds(Clock::now() - t0));
+      const qp::Result& r = solver.solve(gen.problem(), step > 0 ? changes : qp::Solver::Changes::detect);
+      times.push_back(microseconds(Clock::now() - t0));
       optimal += r.status == qp::Status::Optimal;
       direct_drift += drift && r.direct;
       ++total;
+      if (told) continue;
       std::vector<int> active = r.active;
       std::sort(active.begin(), active.end());
       if (step > 0 && active != previous) ++(drift ? changes_drift : changes_warm);
@@ -131,6 +137,7 @@ void run_bench(bool as_json, std::uint64_t seed) {
     }
   }
   const Figure llt = summarize(llt_us), cold = summarize(cold_us), warm = summarize(warm_us), drift = summarize(drift_us);
+  const Figure told = summarize(told_us);
   const Figure iters = summarize(cold_iterations);
   const double mean_active = active_sum / kCold;
   if (as_json) {
@@ -139,6 +146,8 @@ void run_bench(bool as_json, std::uint64_t seed) {
     j["cold_p99_us"] = cold.p99;
     j["warm_median_us"] = warm.median;
     j["warm_p99_us"] = warm.p99;
+    j["warm_vectors_only_median_us"] = told.median;
+    j["warm_vectors_only_p99_us"] = told.p99;
     j["drift_median_us"] = drift.median;
     j["drift_p99_us"] = drift.p99;
     j["reference_llt_median_us"] = llt.median;
@@ -158,6 +167,8 @@ void run_bench(bool as_json, std::uint64_t seed) {
               cold.median, cold.p99, iters.median, mean_active);
   std::printf("  warm   %4d-step sequence median %7.2f us   p99 %7.2f us   (active set changed on %.1f%% of steps)\n",
               kSteps, warm.median, warm.p99, 100.0 * changes_warm / (kSteps - 1));
+  std::printf("  warm, told only the vectors changed     median %7.2f us   p99 %7.2f us   (Solver::Changes::vectors_only)\n",
+              told.median, told.p99);
   std::printf("  drift  %4d-step sequence median %7.2f us   p99 %7.2f us   (H and C drift too; changes %.1f%%, direct %.1f%%)\n",
               kSteps, drift.median, drift.p99, 100.0 * changes_drift / (kSteps - 1), 100.0 * direct_drift / kSteps);
   std::printf("  reference: Eigen LLT of H + one solve, median %.2f us\n", llt.median);

@@ -20,6 +20,7 @@
 // the solve build J and R and re-add W.
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstring>
 
@@ -137,7 +138,7 @@ inline void update_from_left_columns(const double* X, const double* A, int r, in
 // y = A(:, c0:c1) x(c0:c1) for a column-major A with `rows` rows (a multiple of 4 when NP > 0) and
 // leading dimension lda: four columns per pass over y
 template <int NP>
-inline void gemv(const double* A, int lda, int rows, int c0, int c1, const double* x, double* y) {
+inline void gemv_axpy(const double* A, int lda, int rows, int c0, int c1, const double* x, double* y) {
   const int r = len<NP>(rows);
   for (int i = 0; i < r; ++i) y[i] = 0.0;
   int c = c0;
@@ -159,7 +160,7 @@ inline void gemv(const double* A, int lda, int rows, int c0, int c1, const doubl
 // y = Aᵀx for the np×np column-major A (leading dimension np): four columns at a time share the
 // loads of x
 template <int NP>
-inline void gemv_t(const double* A, int np, const double* x, double* y) {
+inline void gemv_t_dots(const double* A, int np, const double* x, double* y) {
   const int n = len<NP>(np);
   for (int c = 0; c < n; c += 4) {
     const double* A0 = A + static_cast<std::ptrdiff_t>(c) * n;
@@ -237,6 +238,68 @@ inline void scan_row_blocks(const double* C, int m, int n, const double* x, cons
   int i = 0;
   for (; i + 2 * B <= m; i += 2 * B) scan_rows<B>(C, m, n, x, scale, lo, hi, free, s, i, best);
   if (i < m) scan_rows<B>(C, m, n, x, scale, lo, hi, free, s, m - 2 * B, best);
+}
+
+// y = A(:, c0:c1) x(c0:c1) for the NP×NP column-major A of a solve instantiated for NP: the rows in
+// registers (NP/2 packs, in two halves above 24 rows) across the columns, one store at the end
+template <int NP, int Rows = (NP > 24 ? NP / 2 : NP)>
+inline void gemv_rows(const double* A, int c0, int c1, const double* x, double* y) {
+  static_assert(NP % 4 == 0 && NP % Rows == 0);
+  for (int i0 = 0; i0 < NP; i0 += Rows) {
+    Pack acc[Rows / 2];
+#pragma GCC unroll 16
+    for (int k = 0; k < Rows / 2; ++k) acc[k] = broadcast(0.0);
+    for (int c = c0; c < c1; ++c) {
+      const Pack xc = broadcast(x[c]);
+      const double* Ac = A + static_cast<std::ptrdiff_t>(c) * NP + i0;
+#pragma GCC unroll 16
+      for (int k = 0; k < Rows / 2; ++k) acc[k] += xc * load_pack(Ac + 2 * k);
+    }
+#pragma GCC unroll 16
+    for (int k = 0; k < Rows / 2; ++k) store_pack(y + i0 + 2 * k, acc[k]);
+  }
+}
+
+// y = Aᵀx for the NP×NP column-major A: two columns at a time, each a sum of NP/2 pack products in
+// two chains
+template <int NP>
+inline void gemv_t_cols(const double* A, const double* x, double* y) {
+  static_assert(NP % 4 == 0);
+  for (int c = 0; c < NP; c += 2) {
+    const double* A0 = A + static_cast<std::ptrdiff_t>(c) * NP;
+    const double* A1 = A0 + NP;
+    Pack s0 = broadcast(0.0), s1 = s0, t0 = s0, t1 = s0;
+#pragma GCC unroll 16
+    for (int k = 0; k < NP / 2; k += 2) {
+      const Pack xa = load_pack(x + 2 * k), xb = load_pack(x + 2 * k + 2);
+      s0 += load_pack(A0 + 2 * k) * xa;
+      t0 += load_pack(A0 + 2 * k + 2) * xb;
+      s1 += load_pack(A1 + 2 * k) * xa;
+      t1 += load_pack(A1 + 2 * k + 2) * xb;
+    }
+    s0 += t0;
+    s1 += t1;
+    y[c] = s0[0] + s0[1];
+    y[c + 1] = s1[0] + s1[1];
+  }
+}
+
+// the products with J: register-blocked for a compile-time NP, the loops above for the run-time size
+template <int NP>
+inline void gemv(const double* A, int lda, int rows, int c0, int c1, const double* x, double* y) {
+  if constexpr (NP > 0) {
+    gemv_rows<NP>(A, c0, c1, x, y);
+  } else {
+    gemv_axpy<NP>(A, lda, rows, c0, c1, x, y);
+  }
+}
+template <int NP>
+inline void gemv_t(const double* A, int np, const double* x, double* y) {
+  if constexpr (NP > 0) {
+    gemv_t_cols<NP>(A, x, y);
+  } else {
+    gemv_t_dots<NP>(A, np, x, y);
+  }
 }
 
 // r = R⁻¹ r for the q×q upper triangular R (leading dimension ld, 1/diagonal in rinv), in place
@@ -861,22 +924,22 @@ void Solver::finish(const Problem& p, Status status, int iterations) {
   }
 }
 
-const Result& Solver::solve(const Problem& p) {
+const Result& Solver::solve(const Problem& p, Changes changes) {
   switch (pad4(p.n())) {
-    case 4: return solve_padded<4>(p);
-    case 8: return solve_padded<8>(p);
-    case 12: return solve_padded<12>(p);
-    case 16: return solve_padded<16>(p);
-    case 20: return solve_padded<20>(p);
-    case 24: return solve_padded<24>(p);
-    case 28: return solve_padded<28>(p);
-    case 32: return solve_padded<32>(p);
-    default: return solve_padded<0>(p);
+    case 4: return solve_padded<4>(p, changes);
+    case 8: return solve_padded<8>(p, changes);
+    case 12: return solve_padded<12>(p, changes);
+    case 16: return solve_padded<16>(p, changes);
+    case 20: return solve_padded<20>(p, changes);
+    case 24: return solve_padded<24>(p, changes);
+    case 28: return solve_padded<28>(p, changes);
+    case 32: return solve_padded<32>(p, changes);
+    default: return solve_padded<0>(p, changes);
   }
 }
 
 template <int NP>
-const Result& Solver::solve_padded(const Problem& p) {
+const Result& Solver::solve_padded(const Problem& p, Changes changes) {
   const int n = p.n(), m = p.m();
   const int np = len<NP>(pad4(n));
   if (n > nmax_ || m > mmax_) resize(std::max(n, nmax_), std::max(m, mmax_));
@@ -893,10 +956,15 @@ const Result& Solver::solve_padded(const Problem& p) {
   if (!warm) reset();
   const std::size_t hbytes = sizeof(double) * static_cast<std::size_t>(n) * n;
   const std::size_t cbytes = sizeof(double) * static_cast<std::size_t>(m) * n;
+  const auto matrices_seen = [&] {
+    return std::memcmp(H_seen_.data(), p.H.data(), hbytes) == 0 &&
+           (m == 0 || std::memcmp(C_seen_.data(), p.C.data(), cbytes) == 0);
+  };
+  // (a caller's Changes::vectors_only stands for the comparison; a debug build makes it anyway)
   const bool same_matrices = factor_valid_ && sizes_match &&
                              updates_since_factorization_ < kRefactorAfterUpdates &&
-                             std::memcmp(H_seen_.data(), p.H.data(), hbytes) == 0 &&
-                             (m == 0 || std::memcmp(C_seen_.data(), p.C.data(), cbytes) == 0);
+                             (changes == Changes::vectors_only || matrices_seen());
+  assert(!same_matrices || matrices_seen());
   if (!same_matrices) {
     factor_valid_ = false;
     // new matrices: H finite, and C in compute_row_scale's pass over it (the rest was validated)

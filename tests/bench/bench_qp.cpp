@@ -1,5 +1,6 @@
 // QP solve times on IK-shaped problems (the generator of `duet bench qp`): cold, warm (g, l, u, lb,
-// ub drift) and drift (H and C drift too). The reference in the same run: an Eigen LLT of H.
+// ub drift; also with the caller saying so, Changes::vectors_only) and drift (H and C drift too).
+// The reference in the same run: an Eigen LLT of H.
 
 #include <benchmark/benchmark.h>
 
@@ -35,19 +36,24 @@ void BM_QpCold(benchmark::State& state) {
 }
 BENCHMARK(BM_QpCold);
 
-void sequence(benchmark::State& state, bool drift) {
+void sequence(benchmark::State& state, bool drift, duet::qp::Solver::Changes changes) {
   IkShapedQp gen(1);
   duet::qp::Solver solver(IkShapedQp::kN, IkShapedQp::kRows);
+  solver.solve(gen.problem());  // the first solve is cold
   for (auto _ : state) {
     state.PauseTiming();
     gen.step(drift);
     state.ResumeTiming();
-    benchmark::DoNotOptimize(solver.solve(gen.problem()).objective);
+    benchmark::DoNotOptimize(solver.solve(gen.problem(), changes).objective);
   }
 }
-void BM_QpWarm(benchmark::State& state) { sequence(state, false); }
-void BM_QpDrift(benchmark::State& state) { sequence(state, true); }
+using Changes = duet::qp::Solver::Changes;
+void BM_QpWarm(benchmark::State& state) { sequence(state, false, Changes::detect); }
+// the caller says only g, l, u, lb, ub moved: no comparison of H and C
+void BM_QpWarmVectorsOnly(benchmark::State& state) { sequence(state, false, Changes::vectors_only); }
+void BM_QpDrift(benchmark::State& state) { sequence(state, true, Changes::detect); }
 BENCHMARK(BM_QpWarm)->Iterations(1000);
+BENCHMARK(BM_QpWarmVectorsOnly)->Iterations(1000);
 BENCHMARK(BM_QpDrift)->Iterations(1000);
 
 }  // namespace

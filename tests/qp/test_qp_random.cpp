@@ -200,6 +200,53 @@ TEST(QpRandom, WarmStartReturnsTheColdAnswer) {
   EXPECT_LT(infeasible, sequences * 4);
 }
 
+// g, l, u drift and H, C stay: a solver told so (Changes::vectors_only, which skips comparing H and C
+// with the factorised copies) takes the same path as one that compares them, to the bit.
+TEST(QpRandom, VectorsOnlyPromiseGivesTheComparedAnswerBitForBit) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> N01;
+  Solver compared, told;
+  const int sequences = scaled(30);
+  int warm_solves = 0, changed_sets = 0;
+  for (int sq = 0; sq < sequences; ++sq) {
+    RandomSpec s;
+    s.n = uniform_int(rng, 2, 40);
+    s.m = uniform_int(rng, 0, 3 * s.n);
+    s.active_rows = std::min(s.m, uniform_int(rng, 0, s.n / 2));
+    s.active_bounds = uniform_int(rng, 0, s.n - s.active_rows);
+    s.equalities = uniform_int(rng, 0, 1) ? std::min(1, s.active_rows) : 0;
+    Generated gen = random_qp(rng, s);
+    Problem& p = gen.p;
+    compared.reset();
+    told.reset();
+    std::vector<int> previous;
+    for (int step = 0; step < 30; ++step) {
+      for (int j = 0; j < p.n(); ++j) p.g[j] += 0.05 * N01(rng);
+      for (int i = 0; i < p.m(); ++i) {
+        const double shift = 0.02 * N01(rng);
+        p.l[i] += shift;
+        p.u[i] += p.l[i] == p.u[i] - shift ? shift : 0.02 * std::abs(N01(rng)) + shift;
+      }
+      const Result& rc = compared.solve(p);
+      const Result& rt = told.solve(p, step > 0 ? Solver::Changes::vectors_only : Solver::Changes::detect);
+      ASSERT_EQ(rt.status, rc.status) << "sequence " << sq << " step " << step;
+      EXPECT_EQ(rt.active, rc.active) << "sequence " << sq << " step " << step;
+      EXPECT_EQ(rt.iterations, rc.iterations);
+      EXPECT_EQ(rt.warm_started, rc.warm_started);
+      if (rc.status != Status::Optimal) continue;
+      EXPECT_TRUE(rt.x == rc.x) << "sequence " << sq << " step " << step;
+      EXPECT_TRUE(rt.y_rows == rc.y_rows && rt.y_bounds == rc.y_bounds) << "sequence " << sq << " step " << step;
+      EXPECT_EQ(rt.objective, rc.objective);
+      EXPECT_LT(kkt_residual(p, rt).worst(), 1e-9);
+      warm_solves += rt.warm_started;
+      changed_sets += step > 0 && rc.active != previous;
+      previous = rc.active;
+    }
+  }
+  EXPECT_GT(warm_solves, sequences * 15);  // the promise was exercised on warm solves
+  EXPECT_GT(changed_sets, sequences);      // and across changes of the working set
+}
+
 // H and C drift, the working set mostly stays: the warm start takes the direct path (the previous
 // working set's own KKT system, Result::direct) on most steps, and every solve, direct or not,
 // agrees with a cold solve in x, the objective and every multiplier, with bounds, equalities and

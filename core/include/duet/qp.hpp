@@ -83,9 +83,16 @@ class Solver {
   Solver(int n, int m) { resize(n, m); }
   // Sizes every workspace for problems up to n variables and m rows; storage only grows.
   void resize(int n, int m);
+  // What the caller knows of p against the previous call. `detect`: H and C are compared bit for bit
+  // with the matrices the factorisation was built from. `vectors_only`: the caller promises that H and
+  // C are those of the previous call (only g, l, u, lb, ub moved, as in qpOASES' hotstart on vectors
+  // or DAQP's update flags), which skips that comparison; a broken promise gives a wrong answer (a
+  // debug build checks it). When the promise holds the result is bit for bit the same either way.
+  enum class Changes { detect, vectors_only };
+
   // Solves p. Warm-starts from the working set of the previous call when the sizes match (also when
   // H and C have changed), cold otherwise or after reset(). Allocates nothing once sized.
-  const Result& solve(const Problem& p);
+  const Result& solve(const Problem& p, Changes changes = Changes::detect);
   // Forget the working set: the next solve starts cold.
   void reset();
   const Result& result() const { return result_; }
@@ -101,7 +108,7 @@ class Solver {
 
   // The solve is instantiated for the padded size NP = n rounded up to a multiple of 4 (4 ... 32),
   // so that the loops over J's columns have compile-time trip counts; NP = 0 is the run-time size.
-  template <int NP> const Result& solve_padded(const Problem& p);
+  template <int NP> const Result& solve_padded(const Problem& p, Changes changes);
   bool validate(const Problem& p) const;
   bool is_equality(const Problem& p, int k) const;
   template <int NP> bool factorize(const Problem& p);  // L Lᵀ = H, J = L⁻ᵀ
