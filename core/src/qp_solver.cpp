@@ -12,8 +12,9 @@
 // enters W (one Householder reflection of J₂) or leaves it (Givens rotations), never recomputed
 // within a solve. J and R live in an np×np block (np = n rounded up to 4, zero padding) and the solve
 // is instantiated per np up to 32, so the loops over J's columns have compile-time trip counts; the
-// kernels are plain loops on raw columns (axpy form, dot products with four accumulators), with no
-// dynamic-size temporaries.
+// kernels are plain loops on raw columns with no dynamic-size temporaries, and the products with J
+// and C keep their partial sums in SSE2 registers (two-double vector-extension packs) across all
+// columns.
 //
 // A warm start on a new H or C first tries the previous W as it is (solve_working_set_directly):
 // its own KKT system, factorised once, without J; only when that answer fails the KKT checks does
@@ -135,8 +136,8 @@ inline void update_from_left_columns(const double* X, const double* A, int r, in
   for (; k < k1; ++k) axpy(Sign * col(A, k)[r], col(X, k) + i0, y + i0, i1 - i0);
 }
 
-// y = A(:, c0:c1) x(c0:c1) for a column-major A with `rows` rows (a multiple of 4 when NP > 0) and
-// leading dimension lda: four columns per pass over y
+// y = A(:, c0:c1) x(c0:c1) for a column-major A with `rows` rows and leading dimension lda: four
+// columns per pass over y (the run-time-size solve, and H x in finish)
 template <int NP>
 inline void gemv_axpy(const double* A, int lda, int rows, int c0, int c1, const double* x, double* y) {
   const int r = len<NP>(rows);
