@@ -195,19 +195,27 @@ inline void store_pack(double* a, Pack v) { std::memcpy(a, &v, sizeof v); }
 inline Pack broadcast(double a) { return Pack{a, a}; }
 inline Pack max_pack(Pack a, Pack b) { return a > b ? a : b; }
 
-// The largest scaled excess among the rows seen so far, per lane, and the row it belongs to (the
-// first one on a tie: a lane takes a new row only when it is strictly larger)
+// The largest scaled excess seen so far and the block of the scan's entries it was found in; a block
+// takes over only when its largest is strictly larger, so the first of equal maxima is kept
 struct ScanBest {
-  Pack value = {0.0, 0.0};
-  Pack row = {-1.0, -1.0};
+  double value = 0.0;
+  int first = 0, count = 0;  // the block: entries first … first + count - 1 of the scan
+  void take(Pack block_max, int block_first, int block_count) {
+    const double v = std::max(block_max[0], block_max[1]);
+    if (v > value) {
+      value = v;
+      first = block_first;
+      count = block_count;
+    }
+  }
 };
 
 // The scan's rows i0 … i0 + 2B - 1 in one pass: s = C x with 2B accumulators in B registers over
 // all n columns (C column-major, leading dimension m), then the scaled excess of each row over its
-// thresholds, max(lo - s/‖c‖, s/‖c‖ - hi, 0)·free, folded into `best`.
+// thresholds, max(lo - s/‖c‖, s/‖c‖ - hi, 0)·free, into cand, and the block's largest into `best`.
 template <int B>
 inline void scan_rows(const double* C, int m, int n, const double* x, const double* scale, const double* lo,
-                      const double* hi, const double* free, double* s, int i0, ScanBest& best) {
+                      const double* hi, const double* free, double* s, double* cand, int i0, ScanBest& best) {
   Pack acc[B];
 #pragma GCC unroll 16
   for (int k = 0; k < B; ++k) acc[k] = broadcast(0.0);
@@ -218,6 +226,7 @@ inline void scan_rows(const double* C, int m, int n, const double* x, const doub
 #pragma GCC unroll 16
     for (int k = 0; k < B; ++k) acc[k] += xc * load_pack(Cc + 2 * k);
   }
+  Pack block_max = broadcast(0.0);
 #pragma GCC unroll 16
   for (int k = 0; k < B; ++k) {
     const int i = i0 + 2 * k;
@@ -225,20 +234,20 @@ inline void scan_rows(const double* C, int m, int n, const double* x, const doub
     const Pack v = acc[k] * load_pack(scale + i);
     const Pack excess = max_pack(max_pack(load_pack(lo + i) - v, v - load_pack(hi + i)), broadcast(0.0));
     const Pack e = excess * load_pack(free + i);
-    const auto larger = e > best.value;
-    best.value = larger ? e : best.value;
-    best.row = larger ? Pack{double(i), double(i + 1)} : best.row;
+    store_pack(cand + i, e);
+    block_max = max_pack(block_max, e);
   }
+  best.take(block_max, i0, 2 * B);
 }
 
 // The rows of the scan in blocks of 2B rows; a last partial block is taken as the block that ends at
 // row m (its first rows computed twice, to the same bits). Needs m ≥ 2B.
 template <int B>
 inline void scan_row_blocks(const double* C, int m, int n, const double* x, const double* scale, const double* lo,
-                            const double* hi, const double* free, double* s, ScanBest& best) {
+                            const double* hi, const double* free, double* s, double* cand, ScanBest& best) {
   int i = 0;
-  for (; i + 2 * B <= m; i += 2 * B) scan_rows<B>(C, m, n, x, scale, lo, hi, free, s, i, best);
-  if (i < m) scan_rows<B>(C, m, n, x, scale, lo, hi, free, s, m - 2 * B, best);
+  for (; i + 2 * B <= m; i += 2 * B) scan_rows<B>(C, m, n, x, scale, lo, hi, free, s, cand, i, best);
+  if (i < m) scan_rows<B>(C, m, n, x, scale, lo, hi, free, s, cand, m - 2 * B, best);
 }
 
 // y = A(:, c0:c1) x(c0:c1) for the NP×NP column-major A of a solve instantiated for NP: the rows in
@@ -340,6 +349,7 @@ void Solver::resize(int n, int m) {
   lo_.resize(mmax_ + nmax_);
   hi_.resize(mmax_ + nmax_);
   free_.setOnes(mmax_ + nmax_);
+  scan_.resize(mmax_ + nmax_);
   result_.active.reserve(nmax_);
   // nt = nf + qr ≤ 2n (qr ≤ nf ≤ n), leading dimension pad4(nt + 1)
   eqp_G_.resize(static_cast<Eigen::Index>(pad4(2 * nmax_ + 1)) * (2 * nmax_));
@@ -659,57 +669,52 @@ double Solver::most_violated(const Problem& p, Active& add) {
   const double *lo = lo_.data(), *hi = hi_.data(), *fr = free_.data();
   const double *sc = row_scale_.data(), *x = x_.data();
   double* sv = s_.data();
+  double* cand = scan_.data();
   // rows: s = C x and the excess over the thresholds (0 within them, 0 for members of W) in one
   // row-blocked pass; 26 rows per block (13 registers of accumulators), 8 or 2 for fewer rows
-  ScanBest rows;
+  ScanBest best;
   const double* C = p.C.data();
   if (m >= 26) {
-    scan_row_blocks<13>(C, m, n, x, sc, lo, hi, fr, sv, rows);
+    scan_row_blocks<13>(C, m, n, x, sc, lo, hi, fr, sv, cand, best);
   } else if (m >= 8) {
-    scan_row_blocks<4>(C, m, n, x, sc, lo, hi, fr, sv, rows);
+    scan_row_blocks<4>(C, m, n, x, sc, lo, hi, fr, sv, cand, best);
   } else if (m >= 2) {
-    scan_row_blocks<1>(C, m, n, x, sc, lo, hi, fr, sv, rows);
+    scan_row_blocks<1>(C, m, n, x, sc, lo, hi, fr, sv, cand, best);
   } else if (m == 1) {
     sv[0] = dot(C, x, n);  // C is 1×n: its row is contiguous
     const double v = sv[0] * sc[0];
-    rows.value[0] = std::max(std::max(lo[0] - v, v - hi[0]), 0.0) * fr[0];
-    rows.row[0] = 0.0;
+    cand[0] = std::max(std::max(lo[0] - v, v - hi[0]), 0.0) * fr[0];
+    best.take(broadcast(cand[0]), 0, 1);
   }
-  // the larger lane (the lower row on a tie)
-  const int lane = rows.value[1] > rows.value[0] || (rows.value[1] == rows.value[0] && rows.row[1] < rows.row[0]);
-  double best_value = rows.value[lane];
-  int k = static_cast<int>(rows.row[lane]);
-  // bounds: the same with s = x and no scale, pairs of variables (the last pair ends at n)
-  if (n >= 2) {
-    ScanBest bounds;
-    const double *lb = lo + m, *ub = hi + m, *fb = fr + m;
-    const auto scan_pair = [&](int j) {
+  // bounds: the same with s = x and no scale, in pairs (the last pair ends at n), as one block
+  if (n >= 1) {
+    const auto excess = [&](int j) {
+      const int k = m + j;
       const Pack v = load_pack(x + j);
-      const Pack e = max_pack(max_pack(load_pack(lb + j) - v, v - load_pack(ub + j)), broadcast(0.0)) * load_pack(fb + j);
-      const auto larger = e > bounds.value;
-      bounds.value = larger ? e : bounds.value;
-      bounds.row = larger ? Pack{double(j), double(j + 1)} : bounds.row;
+      return max_pack(max_pack(load_pack(lo + k) - v, v - load_pack(hi + k)), broadcast(0.0)) * load_pack(fr + k);
     };
-    int j = 0;
-    for (; j + 2 <= n; j += 2) scan_pair(j);
-    if (j < n) scan_pair(n - 2);
-    const int b = bounds.value[1] > bounds.value[0] || (bounds.value[1] == bounds.value[0] && bounds.row[1] < bounds.row[0]);
-    if (bounds.value[b] > best_value) {  // a row wins a tie
-      best_value = bounds.value[b];
-      k = m + static_cast<int>(bounds.row[b]);
+    Pack block_max = broadcast(0.0);
+    if (n >= 2) {
+      for (int j = 0;; j = std::min(j + 2, n - 2)) {
+        const Pack e = excess(j);
+        store_pack(cand + m + j, e);
+        block_max = max_pack(block_max, e);
+        if (j == n - 2) break;
+      }
+    } else {
+      cand[m] = std::max(std::max(lo[m] - x[0], x[0] - hi[m]), 0.0) * fr[m];
+      block_max = broadcast(cand[m]);
     }
-  } else if (n == 1) {
-    const double e = std::max(std::max(lo[m] - x[0], x[0] - hi[m]), 0.0) * fr[m];
-    if (e > best_value) {
-      best_value = e;
-      k = m;
-    }
+    best.take(block_max, m, n);
   }
-  if (!(best_value > 0.0)) return 0.0;
+  if (!(best.value > 0.0)) return 0.0;
+  // the first entry of the best block that holds its value
+  int k = best.first;
+  while (cand[k] != best.value) ++k;
   // the side: the upper one when its excess is the larger (the lower one on a tie)
   const double v = k < m ? sv[k] * sc[k] : x[k - m];
   add = {k, v - hi[k] > lo[k] - v ? -1 : 1, false};
-  return best_value;
+  return best.value;
 }
 
 // A warm start on a new H or C (Result::direct): before any J is built, the previous working set W

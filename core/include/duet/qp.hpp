@@ -146,6 +146,7 @@ class Solver {
   double hbeta_ = 0.0, hscale_ = 1.0, hsigma_ = 0.0;  // its β, scale and ‖d₂‖/scale
   VectorXd lo_, hi_;          // m + n: the scan's thresholds, l/‖c‖ - tol(1 + |l|/‖c‖), u/‖c‖ + ...
   VectorXd free_;             // m + n: 1 outside the working set, 0 in it
+  VectorXd scan_;             // m + n: the scaled excess of each constraint over its threshold
   std::vector<Active> W_;            // the working set, capacity n
   std::vector<Active> W_old_;        // scratch for readd_working_set
   // solve_working_set_directly: G = [H_FF N_F; N_Fᵀ 0] with its border row, overwritten by L of
