@@ -312,13 +312,58 @@ inline void gemv_t(const double* A, int np, const double* x, double* y) {
   }
 }
 
-// r = R⁻¹ r for the q×q upper triangular R (leading dimension ld, 1/diagonal in rinv), in place
+// r = R⁻¹ r for the q×q upper triangular R (leading dimension ld, 1/diagonal in rinv), in place.
+// Four unknowns at a time from the bottom: the 4×4 diagonal block by substitution, then one pass
+// r(0:j) -= R(0:j, j:j+4) r(j:j+4), so the passes over r (each waiting for the one before) are a
+// quarter of the one-column form's.
 inline void back_substitute(const double* R, int ld, const double* rinv, int q, double* r) {
-  for (int j = q - 1; j >= 0; --j) {
-    const double* Rj = R + static_cast<std::ptrdiff_t>(j) * ld;
-    r[j] *= rinv[j];
-    axpy(-r[j], Rj, r, j);
+  const auto col = [R, ld](int j) { return R + static_cast<std::ptrdiff_t>(j) * ld; };
+  int j = q;
+  for (; j >= 4; j -= 4) {
+    const int b = j - 4;
+    const double *R0 = col(b), *R1 = col(b + 1), *R2 = col(b + 2), *R3 = col(b + 3);
+    const double r3 = r[b + 3] * rinv[b + 3];
+    const double r2 = (r[b + 2] - R3[b + 2] * r3) * rinv[b + 2];
+    const double r1 = (r[b + 1] - R2[b + 1] * r2 - R3[b + 1] * r3) * rinv[b + 1];
+    const double r0 = (r[b] - R1[b] * r1 - R2[b] * r2 - R3[b] * r3) * rinv[b];
+    r[b] = r0;
+    r[b + 1] = r1;
+    r[b + 2] = r2;
+    r[b + 3] = r3;
+    for (int i = 0; i < b; ++i) r[i] -= (r0 * R0[i] + r1 * R1[i]) + (r2 * R2[i] + r3 * R3[i]);
   }
+  for (--j; j >= 0; --j) {
+    r[j] *= rinv[j];
+    axpy(-r[j], col(j), r, j);
+  }
+}
+
+// v = R⁻ᵀ b for the q×q upper triangular R (Rᵀ v = b, forward), four unknowns at a time: their dot
+// products with the v already known in one pass (sharing the loads of v), then the 4×4 block
+inline void forward_substitute_transposed(const double* R, int ld, const double* rinv, int q, const double* b,
+                                          double* v) {
+  const auto col = [R, ld](int j) { return R + static_cast<std::ptrdiff_t>(j) * ld; };
+  int j = 0;
+  for (; j + 4 <= q; j += 4) {
+    const double *R0 = col(j), *R1 = col(j + 1), *R2 = col(j + 2), *R3 = col(j + 3);
+    double d0 = 0.0, d1 = 0.0, d2 = 0.0, d3 = 0.0;
+    for (int i = 0; i < j; ++i) {
+      const double vi = v[i];
+      d0 += R0[i] * vi;
+      d1 += R1[i] * vi;
+      d2 += R2[i] * vi;
+      d3 += R3[i] * vi;
+    }
+    const double v0 = (b[j] - d0) * rinv[j];
+    const double v1 = (b[j + 1] - d1 - R1[j] * v0) * rinv[j + 1];
+    const double v2 = (b[j + 2] - d2 - R2[j] * v0 - R2[j + 1] * v1) * rinv[j + 2];
+    const double v3 = (b[j + 3] - d3 - R3[j] * v0 - R3[j + 1] * v1 - R3[j + 2] * v2) * rinv[j + 3];
+    v[j] = v0;
+    v[j + 1] = v1;
+    v[j + 2] = v2;
+    v[j + 3] = v3;
+  }
+  for (; j < q; ++j) v[j] = (b[j] - dot(col(j), v, j)) * rinv[j];
 }
 
 }  // namespace
@@ -627,11 +672,9 @@ void Solver::primal_dual_from_working_set(const Problem& p) {
   const int np = len<NP>(np_);
   const double* J = J_.data();
   const double* R = R_.data();
-  // v = R⁻ᵀ b (forward substitution, columns of R are contiguous)
-  for (int j = 0; j < q; ++j) {
-    const double* Rj = R + static_cast<std::ptrdiff_t>(j) * np;
-    v_[j] = (rhs(p, W_[j]) - dot(Rj, v_.data(), j)) * rinv_[j];
-  }
+  // v = R⁻ᵀ b (b_W gathered in r_, free here)
+  for (int j = 0; j < q; ++j) r_[j] = rhs(p, W_[j]);
+  forward_substitute_transposed(R, np, rinv_.data(), q, r_.data(), v_.data());
   // z = Jᵀ g; w = [v; -z₂]; x = J w (g_ is g with zero padding)
   for (int i = 0; i < n; ++i) g_[i] = p.g[i];
   for (int i = n; i < np; ++i) g_[i] = 0.0;
