@@ -513,17 +513,6 @@ double Solver::normal_dot(const Problem& p, const Active& a, const double* v) co
   return a.sign * sum;
 }
 
-double Solver::rhs(const Problem& p, const Active& a) const {
-  const int m = p.m();
-  if (a.k >= m) return a.sign > 0 ? p.lb[a.k - m] : -p.ub[a.k - m];
-  return a.sign > 0 ? p.l[a.k] : -p.u[a.k];
-}
-
-bool Solver::is_equality(const Problem& p, int k) const {
-  const int m = p.m();
-  return k < m ? p.l[k] == p.u[k] : p.lb[k - m] == p.ub[k - m];
-}
-
 // d = Jᵀ n. A bound's normal is ±e_j: d is ± row j of J (np loads instead of np² multiply-adds).
 template <int NP>
 void Solver::compute_d(const Problem& p, const Active& a) {

@@ -110,11 +110,20 @@ class Solver {
   // so that the loops over J's columns have compile-time trip counts; NP = 0 is the run-time size.
   template <int NP> const Result& solve_padded(const Problem& p, Changes changes);
   bool validate(const Problem& p) const;
-  bool is_equality(const Problem& p, int k) const;
+  // l = u for row k < m, lb = ub for bound k - m
+  bool is_equality(const Problem& p, int k) const {
+    const int m = p.m();
+    return k < m ? p.l[k] == p.u[k] : p.lb[k - m] == p.ub[k - m];
+  }
   template <int NP> bool factorize(const Problem& p);  // L Lᵀ = H, J = L⁻ᵀ
   bool compute_row_scale(const Problem& p);   // 1/‖c_i‖; false for a NaN or ±∞ in C
   double normal_dot(const Problem& p, const Active& a, const double* v) const;  // nᵀv
-  double rhs(const Problem& p, const Active& a) const;                           // b
+  // b of nᵀx ≥ b: l_k or -u_k for a row, lb or -ub for a bound
+  double rhs(const Problem& p, const Active& a) const {
+    const int m = p.m();
+    if (a.k >= m) return a.sign > 0 ? p.lb[a.k - m] : -p.ub[a.k - m];
+    return a.sign > 0 ? p.l[a.k] : -p.u[a.k];
+  }
   template <int NP> void compute_d(const Problem& p, const Active& a);           // d = Jᵀn
   template <int NP> double reflector(int n, int q);  // Householder vector of d₂, w = J₂v; ‖d₂‖
   template <int NP> void add_column(int n);          // J₂ ← J₂P, R(:,q) = [d₁; ‖d₂‖]
