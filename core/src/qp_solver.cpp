@@ -138,9 +138,8 @@ inline void update_from_left_columns(const double* X, const double* A, int r, in
 
 // y = A(:, c0:c1) x(c0:c1) for a column-major A with `rows` rows and leading dimension lda: four
 // columns per pass over y (the run-time-size solve, and H x in finish)
-template <int NP>
 inline void gemv_axpy(const double* A, int lda, int rows, int c0, int c1, const double* x, double* y) {
-  const int r = len<NP>(rows);
+  const int r = rows;
   for (int i = 0; i < r; ++i) y[i] = 0.0;
   int c = c0;
   for (; c + 4 <= c1; c += 4) {
@@ -158,28 +157,29 @@ inline void gemv_axpy(const double* A, int lda, int rows, int c0, int c1, const 
   }
 }
 
-// y = Aᵀx for the np×np column-major A (leading dimension np): four columns at a time share the
-// loads of x
-template <int NP>
+// d_k = A(0:len, k)ᵀ x for the four columns A0 … A3, in one pass sharing the loads of x
+inline void dot4(const double* A0, const double* A1, const double* A2, const double* A3, const double* x, int len,
+                 double d[4]) {
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  for (int i = 0; i < len; ++i) {
+    const double xi = x[i];
+    s0 += A0[i] * xi;
+    s1 += A1[i] * xi;
+    s2 += A2[i] * xi;
+    s3 += A3[i] * xi;
+  }
+  d[0] = s0;
+  d[1] = s1;
+  d[2] = s2;
+  d[3] = s3;
+}
+
+// y = Aᵀx for the np×np column-major A (leading dimension np, a multiple of 4): four columns at a
+// time (the run-time-size solve)
 inline void gemv_t_dots(const double* A, int np, const double* x, double* y) {
-  const int n = len<NP>(np);
-  for (int c = 0; c < n; c += 4) {
-    const double* A0 = A + static_cast<std::ptrdiff_t>(c) * n;
-    const double* A1 = A0 + n;
-    const double* A2 = A1 + n;
-    const double* A3 = A2 + n;
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const double xi = x[i];
-      s0 += A0[i] * xi;
-      s1 += A1[i] * xi;
-      s2 += A2[i] * xi;
-      s3 += A3[i] * xi;
-    }
-    y[c] = s0;
-    y[c + 1] = s1;
-    y[c + 2] = s2;
-    y[c + 3] = s3;
+  for (int c = 0; c < np; c += 4) {
+    const double* A0 = A + static_cast<std::ptrdiff_t>(c) * np;
+    dot4(A0, A0 + np, A0 + 2 * np, A0 + 3 * np, x, np, y + c);
   }
 }
 
@@ -300,7 +300,7 @@ inline void gemv(const double* A, int lda, int rows, int c0, int c1, const doubl
   if constexpr (NP > 0) {
     gemv_rows<NP>(A, c0, c1, x, y);
   } else {
-    gemv_axpy<NP>(A, lda, rows, c0, c1, x, y);
+    gemv_axpy(A, lda, rows, c0, c1, x, y);
   }
 }
 template <int NP>
@@ -308,7 +308,7 @@ inline void gemv_t(const double* A, int np, const double* x, double* y) {
   if constexpr (NP > 0) {
     gemv_t_cols<NP>(A, x, y);
   } else {
-    gemv_t_dots<NP>(A, np, x, y);
+    gemv_t_dots(A, np, x, y);
   }
 }
 
@@ -346,18 +346,12 @@ inline void forward_substitute_transposed(const double* R, int ld, const double*
   int j = 0;
   for (; j + 4 <= q; j += 4) {
     const double *R0 = col(j), *R1 = col(j + 1), *R2 = col(j + 2), *R3 = col(j + 3);
-    double d0 = 0.0, d1 = 0.0, d2 = 0.0, d3 = 0.0;
-    for (int i = 0; i < j; ++i) {
-      const double vi = v[i];
-      d0 += R0[i] * vi;
-      d1 += R1[i] * vi;
-      d2 += R2[i] * vi;
-      d3 += R3[i] * vi;
-    }
-    const double v0 = (b[j] - d0) * rinv[j];
-    const double v1 = (b[j + 1] - d1 - R1[j] * v0) * rinv[j + 1];
-    const double v2 = (b[j + 2] - d2 - R2[j] * v0 - R2[j + 1] * v1) * rinv[j + 2];
-    const double v3 = (b[j + 3] - d3 - R3[j] * v0 - R3[j + 1] * v1 - R3[j + 2] * v2) * rinv[j + 3];
+    double d[4];
+    dot4(R0, R1, R2, R3, v, j, d);
+    const double v0 = (b[j] - d[0]) * rinv[j];
+    const double v1 = (b[j + 1] - d[1] - R1[j] * v0) * rinv[j + 1];
+    const double v2 = (b[j + 2] - d[2] - R2[j] * v0 - R2[j + 1] * v1) * rinv[j + 2];
+    const double v3 = (b[j + 3] - d[3] - R3[j] * v0 - R3[j + 1] * v1 - R3[j + 2] * v2) * rinv[j + 3];
     v[j] = v0;
     v[j + 1] = v1;
     v[j + 2] = v2;
@@ -726,13 +720,15 @@ double Solver::most_violated(const Problem& p, Active& add) {
       return max_pack(max_pack(load_pack(lo + k) - v, v - load_pack(hi + k)), broadcast(0.0)) * load_pack(fr + k);
     };
     Pack block_max = broadcast(0.0);
+    const auto pair = [&](int j) {
+      const Pack e = excess(j);
+      store_pack(cand + m + j, e);
+      block_max = max_pack(block_max, e);
+    };
     if (n >= 2) {
-      for (int j = 0;; j = std::min(j + 2, n - 2)) {
-        const Pack e = excess(j);
-        store_pack(cand + m + j, e);
-        block_max = max_pack(block_max, e);
-        if (j == n - 2) break;
-      }
+      int j = 0;
+      for (; j + 2 <= n; j += 2) pair(j);
+      if (j < n) pair(n - 2);
     } else {
       cand[m] = std::max(std::max(lo[m] - x[0], x[0] - hi[m]), 0.0) * fr[m];
       block_max = broadcast(cand[m]);
@@ -924,7 +920,7 @@ void Solver::finish(const Problem& p, Status status, int iterations) {
       for (int j = 0; j < static_cast<int>(W_.size()); ++j) ub += u_[j] * rhs(p, W_[j]);
       res.objective = 0.5 * (dot(p.g.data(), x_.data(), n) + ub);
     } else {
-      gemv<0>(p.H.data(), n, n, 0, n, x_.data(), w_.data());
+      gemv_axpy(p.H.data(), n, n, 0, n, x_.data(), w_.data());
       res.objective = 0.5 * dot(x_.data(), w_.data(), n) + dot(p.g.data(), x_.data(), n);
     }
   }
