@@ -148,6 +148,27 @@ TEST(QpRandom, ASolverReusedAcrossSizesMatchesAFreshOne) {
   EXPECT_EQ(compared, 39);
 }
 
+// a problem for a warm-start sequence: n in [2, nmax], up to 3n rows, up to n/2 of them active
+RandomSpec sequence_spec(std::mt19937_64& rng, int nmax) {
+  RandomSpec s;
+  s.n = uniform_int(rng, 2, nmax);
+  s.m = uniform_int(rng, 0, 3 * s.n);
+  s.active_rows = std::min(s.m, uniform_int(rng, 0, s.n / 2));
+  s.active_bounds = uniform_int(rng, 0, s.n - s.active_rows);
+  s.equalities = uniform_int(rng, 0, 1) ? std::min(1, s.active_rows) : 0;
+  return s;
+}
+
+// one step of a sequence: g and the rows' sides move (an equality row stays one)
+void drift_vectors(std::mt19937_64& rng, std::normal_distribution<double>& N01, Problem& p) {
+  for (int j = 0; j < p.n(); ++j) p.g[j] += 0.05 * N01(rng);
+  for (int i = 0; i < p.m(); ++i) {
+    const double shift = 0.02 * N01(rng);
+    p.l[i] += shift;
+    p.u[i] += p.l[i] == p.u[i] - shift ? shift : 0.02 * std::abs(N01(rng)) + shift;
+  }
+}
+
 // a sequence in which g, the bounds and (half of the time) H and C drift: every warm-started
 // solve agrees with a cold solve of the same problem
 TEST(QpRandom, WarmStartReturnsTheColdAnswer) {
@@ -157,23 +178,13 @@ TEST(QpRandom, WarmStartReturnsTheColdAnswer) {
   const int sequences = scaled(60);
   int warm_solves = 0, infeasible = 0;
   for (int sq = 0; sq < sequences; ++sq) {
-    RandomSpec s;
-    s.n = uniform_int(rng, 2, 30);
-    s.m = uniform_int(rng, 0, 3 * s.n);
-    s.active_rows = std::min(s.m, uniform_int(rng, 0, s.n / 2));
-    s.active_bounds = uniform_int(rng, 0, s.n - s.active_rows);
-    s.equalities = uniform_int(rng, 0, 1) ? std::min(1, s.active_rows) : 0;
+    const RandomSpec s = sequence_spec(rng, 30);
     Generated gen = random_qp(rng, s);
     const bool drift_matrices = sq % 2 == 1;
     warm.reset();
     for (int step = 0; step < 40; ++step) {
       Problem& p = gen.p;
-      for (int j = 0; j < p.n(); ++j) p.g[j] += 0.05 * N01(rng);
-      for (int i = 0; i < p.m(); ++i) {
-        const double shift = 0.02 * N01(rng);
-        p.l[i] += shift;
-        p.u[i] += p.l[i] == p.u[i] - shift ? shift : 0.02 * std::abs(N01(rng)) + shift;
-      }
+      drift_vectors(rng, N01, p);
       if (drift_matrices) {
         MatrixXd E = MatrixXd::Random(p.n(), p.n()) * 0.01;
         p.H += E * E.transpose();
@@ -209,24 +220,14 @@ TEST(QpRandom, VectorsOnlyPromiseGivesTheComparedAnswerBitForBit) {
   const int sequences = scaled(30);
   int warm_solves = 0, changed_sets = 0;
   for (int sq = 0; sq < sequences; ++sq) {
-    RandomSpec s;
-    s.n = uniform_int(rng, 2, 40);
-    s.m = uniform_int(rng, 0, 3 * s.n);
-    s.active_rows = std::min(s.m, uniform_int(rng, 0, s.n / 2));
-    s.active_bounds = uniform_int(rng, 0, s.n - s.active_rows);
-    s.equalities = uniform_int(rng, 0, 1) ? std::min(1, s.active_rows) : 0;
+    const RandomSpec s = sequence_spec(rng, 40);
     Generated gen = random_qp(rng, s);
     Problem& p = gen.p;
     compared.reset();
     told.reset();
     std::vector<int> previous;
     for (int step = 0; step < 30; ++step) {
-      for (int j = 0; j < p.n(); ++j) p.g[j] += 0.05 * N01(rng);
-      for (int i = 0; i < p.m(); ++i) {
-        const double shift = 0.02 * N01(rng);
-        p.l[i] += shift;
-        p.u[i] += p.l[i] == p.u[i] - shift ? shift : 0.02 * std::abs(N01(rng)) + shift;
-      }
+      drift_vectors(rng, N01, p);
       const Result& rc = compared.solve(p);
       const Result& rt = told.solve(p, step > 0 ? Solver::Changes::vectors_only : Solver::Changes::detect);
       ASSERT_EQ(rt.status, rc.status) << "sequence " << sq << " step " << step;
