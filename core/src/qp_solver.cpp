@@ -195,17 +195,17 @@ inline void store_pack(double* a, Pack v) { std::memcpy(a, &v, sizeof v); }
 inline Pack broadcast(double a) { return Pack{a, a}; }
 inline Pack max_pack(Pack a, Pack b) { return a > b ? a : b; }
 
-// The largest scaled excess seen so far and the block of the scan's entries it was found in; a block
-// takes over only when its largest is strictly larger, so the first of equal maxima is kept
+// The largest scaled excess seen so far and the first entry of the block of the scan it was found
+// in; a block takes over only when its largest is strictly larger, so the first of equal maxima is
+// kept (most_violated searches that block for it)
 struct ScanBest {
   double value = 0.0;
-  int first = 0, count = 0;  // the block: entries first … first + count - 1 of the scan
-  void take(Pack block_max, int block_first, int block_count) {
+  int first = 0;
+  void take(Pack block_max, int block_first) {
     const double v = std::max(block_max[0], block_max[1]);
     if (v > value) {
       value = v;
       first = block_first;
-      count = block_count;
     }
   }
 };
@@ -237,7 +237,7 @@ inline void scan_rows(const double* C, int m, int n, const double* x, const doub
     store_pack(cand + i, e);
     block_max = max_pack(block_max, e);
   }
-  best.take(block_max, i0, 2 * B);
+  best.take(block_max, i0);
 }
 
 // The rows of the scan in blocks of 2B rows; a last partial block is taken as the block that ends at
@@ -710,7 +710,7 @@ double Solver::most_violated(const Problem& p, Active& add) {
     sv[0] = dot(C, x, n);  // C is 1×n: its row is contiguous
     const double v = sv[0] * sc[0];
     cand[0] = std::max(std::max(lo[0] - v, v - hi[0]), 0.0) * fr[0];
-    best.take(broadcast(cand[0]), 0, 1);
+    best.take(broadcast(cand[0]), 0);
   }
   // bounds: the same with s = x and no scale, in pairs (the last pair ends at n), as one block
   if (n >= 1) {
@@ -733,7 +733,7 @@ double Solver::most_violated(const Problem& p, Active& add) {
       cand[m] = std::max(std::max(lo[m] - x[0], x[0] - hi[m]), 0.0) * fr[m];
       block_max = broadcast(cand[m]);
     }
-    best.take(block_max, m, n);
+    best.take(block_max, m);
   }
   if (!(best.value > 0.0)) return 0.0;
   // the first entry of the best block that holds its value
