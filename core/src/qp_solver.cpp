@@ -250,6 +250,73 @@ inline void scan_row_blocks(const double* C, int m, int n, const double* x, cons
   if (i < m) scan_rows<B>(C, m, n, x, scale, lo, hi, free, s, cand, m - 2 * B, best);
 }
 
+// f(i0) for the blocks of 2B rows that cover rows 0 … m - 1, the last one ending at row m (so
+// overlapping the one before when 2B does not divide m). Needs m ≥ 2B.
+template <int B, class F>
+inline void for_row_blocks(int m, F&& f) {
+  int i = 0;
+  for (; i + 2 * B <= m; i += 2 * B) f(i);
+  if (i < m) f(m - 2 * B);
+}
+
+// Σ_j C(i, j)² for the rows i0 … i0 + 2B - 1 of the column-major m×n C, in registers across the
+// columns (the same order of sums as a column-by-column pass)
+template <int B>
+inline void sum_squares_rows(const double* C, int m, int n, double* sum, int i0) {
+  Pack acc[B];
+#pragma GCC unroll 16
+  for (int k = 0; k < B; ++k) acc[k] = broadcast(0.0);
+  const double* Ci = C + i0;
+  for (int c = 0; c < n; ++c) {
+    const double* Cc = Ci + static_cast<std::ptrdiff_t>(c) * m;
+#pragma GCC unroll 16
+    for (int k = 0; k < B; ++k) {
+      const Pack v = load_pack(Cc + 2 * k);
+      acc[k] += v * v;
+    }
+  }
+#pragma GCC unroll 16
+  for (int k = 0; k < B; ++k) store_pack(sum + i0 + 2 * k, acc[k]);
+}
+
+// The scan's thresholds of count pairs of sides (l, u), scaled by s when Scaled: with a = l·s and
+// b = u·s, lo = a - tol(1 + |a|) and hi = b + tol(1 + |b|). True when every pair is valid: l ≤ u, no
+// NaN, l < +∞ and u > -∞, which is exactly u - l ≥ 0 (NaN for a NaN or for equal infinities, and
+// never rounded to ≥ 0 from u < l). Two pairs per step, the validity accumulated without branches.
+template <bool Scaled>
+inline bool side_thresholds(const double* l, const double* u, const double* s, int count, double tol, double* lo,
+                            double* hi, double* lower, double* upper) {
+  using Mask = long long __attribute__((vector_size(16)));
+  const Pack t = broadcast(tol), one = broadcast(1.0), zero = broadcast(0.0);
+  const auto abs_pack = [](Pack v) { return max_pack(v, -v); };
+  Mask ok = {-1, -1};
+  int i = 0;
+  for (; i + 2 <= count; i += 2) {
+    const Pack L = load_pack(l + i), U = load_pack(u + i);
+    ok &= (U - L >= zero);
+    Pack a = L, b = U;
+    if constexpr (Scaled) {
+      const Pack S = load_pack(s + i);
+      a = L * S;
+      b = U * S;
+    }
+    store_pack(lo + i, a - t * (one + abs_pack(a)));
+    store_pack(hi + i, b + t * (one + abs_pack(b)));
+    store_pack(lower + i, L);
+    store_pack(upper + i, -U);
+  }
+  bool valid = ok[0] != 0 && ok[1] != 0;
+  for (; i < count; ++i) {
+    valid = valid && u[i] - l[i] >= 0.0;
+    const double a = Scaled ? l[i] * s[i] : l[i], b = Scaled ? u[i] * s[i] : u[i];
+    lo[i] = a - tol * (1.0 + std::abs(a));
+    hi[i] = b + tol * (1.0 + std::abs(b));
+    lower[i] = l[i];
+    upper[i] = -u[i];
+  }
+  return valid;
+}
+
 // y = A(:, c0:c1) x(c0:c1) for the NP×NP column-major A of a solve instantiated for NP: the rows in
 // registers (NP/2 packs, in two halves above 24 rows) across the columns, one store at the end
 template <int NP, int Rows = (NP > 24 ? NP / 2 : NP)>
@@ -387,6 +454,7 @@ void Solver::resize(int n, int m) {
   W_old_.reserve(nmax_);
   lo_.resize(mmax_ + nmax_);
   hi_.resize(mmax_ + nmax_);
+  sides_.resize(2 * (mmax_ + nmax_));
   free_.setOnes(mmax_ + nmax_);
   scan_.resize(mmax_ + nmax_);
   result_.active.reserve(nmax_);
@@ -411,18 +479,13 @@ void Solver::reset() {
   keep_working_set_ = false;
 }
 
-// sizes, g finite, l ≤ u and lb ≤ ub (H's and C's finiteness are checked only when they changed)
+// sizes and g finite (l ≤ u and lb ≤ ub are checked by compute_thresholds, H's and C's finiteness
+// only when they changed)
 bool Solver::validate(const Problem& p) const {
   const int n = p.n(), m = p.m();
   if (p.H.cols() != n || p.g.size() != n || p.lb.size() != n || p.ub.size() != n) return false;
   if ((m > 0 && p.C.cols() != n) || p.l.size() != m || p.u.size() != m) return false;
-  if (!all_finite(p.g.data(), n)) return false;
-  // l ≤ u (false for a NaN), l < +∞, u > -∞, and the same for the bounds (packet comparisons)
-  const auto sides_ok = [](const VectorXd& lo, const VectorXd& hi) {
-    const auto l = lo.array(), u = hi.array();
-    return ((l <= u) && (l < kInf) && (u > -kInf)).all();
-  };
-  return sides_ok(p.l, p.u) && sides_ok(p.lb, p.ub);
+  return all_finite(p.g.data(), n);
 }
 
 // H = L Lᵀ (L lower triangular, kept in R_ as scratch; left-looking, four columns of L per pass),
@@ -470,10 +533,16 @@ bool Solver::factorize(const Problem& p) {
 bool Solver::compute_row_scale(const Problem& p) {
   const int n = p.n(), m = p.m();
   double* sum = row_scale_.data();
-  for (int i = 0; i < m; ++i) sum[i] = 0.0;
-  for (int j = 0; j < n; ++j) {
-    const double* Cj = p.C.data() + static_cast<std::ptrdiff_t>(j) * m;
-    for (int i = 0; i < m; ++i) sum[i] += Cj[i] * Cj[i];
+  const double* C = p.C.data();
+  if (m >= 26) {
+    for_row_blocks<13>(m, [&](int i0) { sum_squares_rows<13>(C, m, n, sum, i0); });
+  } else if (m >= 8) {
+    for_row_blocks<4>(m, [&](int i0) { sum_squares_rows<4>(C, m, n, sum, i0); });
+  } else if (m >= 2) {
+    for_row_blocks<1>(m, [&](int i0) { sum_squares_rows<1>(C, m, n, sum, i0); });
+  } else if (m == 1) {
+    sum[0] = 0.0;
+    for (int j = 0; j < n; ++j) sum[0] += C[j] * C[j];
   }
   Eigen::Map<Eigen::ArrayXd> s(sum, m);
   if (s.isFinite().all()) {
@@ -632,8 +701,8 @@ void Solver::readd_working_set(const Problem& p) {
   }
   W_.clear();
   for (Active a : W_old_) {
-    if (!std::isfinite(rhs(p, a))) continue;
-    a.equality = is_equality(p, a.k);
+    if (!std::isfinite(rhs(a))) continue;
+    a.equality = is_equality(a.k);
     const int q = static_cast<int>(W_.size());
     if (q >= n) continue;
     compute_d<NP>(p, a);
@@ -655,37 +724,42 @@ void Solver::primal_dual_from_working_set(const Problem& p) {
   const int np = len<NP>(np_);
   const double* J = J_.data();
   const double* R = R_.data();
-  // v = R⁻ᵀ b (b_W gathered in r_, free here)
-  for (int j = 0; j < q; ++j) r_[j] = rhs(p, W_[j]);
-  forward_substitute_transposed(R, np, rinv_.data(), q, r_.data(), v_.data());
-  // z = Jᵀ g; w = [v; -z₂]; x = J w (g_ is g with zero padding)
+  // z = Jᵀ g (g_ is g with zero padding)
   for (int i = 0; i < n; ++i) g_[i] = p.g[i];
   for (int i = n; i < np; ++i) g_[i] = 0.0;
   gemv_t<NP>(J, np, g_.data(), z_.data());
+  // v = R⁻ᵀ b (b_W gathered in r_, free here); w = [v; -z₂]; x = J w
+  for (int j = 0; j < q; ++j) r_[j] = rhs(W_[j]);
+  forward_substitute_transposed(R, np, rinv_.data(), q, r_.data(), v_.data());
   for (int i = 0; i < q; ++i) w_[i] = v_[i];
   for (int i = q; i < np; ++i) w_[i] = -z_[i];
   gemv<NP>(J, np, np, 0, n, w_.data(), x_.data());
   // u = R⁻¹ (v + z₁) (back substitution)
   for (int i = 0; i < q; ++i) u_[i] = v_[i] + z_[i];
   back_substitute(R, np, rinv_.data(), q, u_.data());
+  // the objective at x = J w: ½xᵀHx + gᵀx = ½wᵀw + zᵀw, as H = J⁻ᵀJ⁻¹ and gᵀJ = zᵀ
+  double f0 = 0.0, f1 = 0.0;
+  for (int i = 0; i < np; i += 2) {
+    f0 += w_[i] * (0.5 * w_[i] + z_[i]);
+    f1 += w_[i + 1] * (0.5 * w_[i + 1] + z_[i + 1]);
+  }
+  eqp_objective_ = f0 + f1;
 }
 
 // The thresholds of the scan, scaled by 1/‖c_i‖: side l of row i is violated when
 // (l_i - c_iᵀx)/‖c_i‖ > tol (1 + |l_i|/‖c_i‖), i.e. when lo_i - c_iᵀx/‖c_i‖ > 0 (likewise u, lb, ub;
-// an infinite side gives an infinite threshold and never passes).
-void Solver::compute_thresholds(const Problem& p) {
+// an infinite side gives an infinite threshold and never passes). False when a pair of sides is
+// invalid: l > u, a NaN, l = +∞ or u = -∞.
+bool Solver::compute_thresholds(const Problem& p) {
   const int n = p.n(), m = p.m();
   const double tol = settings.feasibility_tol;
-  const double* sc = row_scale_.data();
-  for (int i = 0; i < m; ++i) {
-    const double ls = p.l[i] * sc[i], us = p.u[i] * sc[i];
-    lo_[i] = ls - tol * (1.0 + std::abs(ls));
-    hi_[i] = us + tol * (1.0 + std::abs(us));
-  }
-  for (int j = 0; j < n; ++j) {
-    lo_[m + j] = p.lb[j] - tol * (1.0 + std::abs(p.lb[j]));
-    hi_[m + j] = p.ub[j] + tol * (1.0 + std::abs(p.ub[j]));
-  }
+  double* lower = sides_.data();  // b of the lower sides, then (at m + n) of the upper ones
+  double* upper = lower + (m + n);
+  sides_stride_ = m + n;
+  return side_thresholds<true>(p.l.data(), p.u.data(), row_scale_.data(), m, tol, lo_.data(), hi_.data(), lower,
+                               upper) &&
+         side_thresholds<false>(p.lb.data(), p.ub.data(), nullptr, n, tol, lo_.data() + m, hi_.data() + m, lower + m,
+                                upper + m);
 }
 
 // The most violated constraint outside W (violation scaled by 1/‖c_i‖) in `add`, and its scaled
@@ -773,9 +847,9 @@ bool Solver::solve_working_set_directly(const Problem& p) {
   int qr = 0, qb = 0;
   for (int w = 0; w < q; ++w) {
     Active& a = W_[w];
-    const double b = rhs(p, a);
+    const double b = rhs(a);
     if (!std::isfinite(b)) return false;
-    a.equality = is_equality(p, a.k);
+    a.equality = is_equality(a.k);
     if (a.k >= m) {
       F[a.k - m] = 0;
       x_[a.k - m] = a.sign * b;  // lb for sign +1, ub for sign -1
@@ -818,7 +892,7 @@ bool Solver::solve_working_set_directly(const Problem& p) {
     const Active& a = W_[row_pos[i]];
     double* Gc = column(nf + i);
     for (int r = nf + i; r < nt; ++r) Gc[r] = 0.0;
-    double b = rhs(p, a);
+    double b = rhs(a);
     for (int t = 0; t < qb; ++t) {
       const int j = W_[bound_pos[t]].k - m;
       b -= a.sign * C[a.k + static_cast<std::ptrdiff_t>(j) * m] * x_[j];
@@ -890,13 +964,13 @@ bool Solver::solve_working_set_directly(const Problem& p) {
   for (int i = 0; i < qr; ++i) {
     const Active& a = W_[row_pos[i]];
     const double sc = row_scale_[a.k];
-    const double b = rhs(p, a) * sc;
+    const double b = rhs(a) * sc;
     if (!(std::abs(a.sign * s_[a.k] * sc - b) <= tol * (1.0 + std::abs(b)))) return false;
   }
   return true;
 }
 
-void Solver::finish(const Problem& p, Status status, int iterations) {
+void Solver::finish(const Problem& p, Status status, int iterations, bool objective_known) {
   const int n = p.n(), m = p.m();
   Result& res = result_;
   res.status = status;
@@ -913,11 +987,13 @@ void Solver::finish(const Problem& p, Status status, int iterations) {
     res.objective = std::numeric_limits<double>::quiet_NaN();
   } else {
     res.x = x_.head(n);
-    if (status == Status::Optimal) {
+    if (status == Status::Optimal && objective_known) {
+      res.objective = eqp_objective_;
+    } else if (status == Status::Optimal) {
       // at the optimum Hx + g = Σ u_j n_j and n_jᵀx = b_j on W, so xᵀHx = Σ u_j b_j - gᵀx and
       // ½xᵀHx + gᵀx = ½(gᵀx + Σ u_j b_j): no product with H
       double ub = 0.0;
-      for (int j = 0; j < static_cast<int>(W_.size()); ++j) ub += u_[j] * rhs(p, W_[j]);
+      for (int j = 0; j < static_cast<int>(W_.size()); ++j) ub += u_[j] * rhs(W_[j]);
       res.objective = 0.5 * (dot(p.g.data(), x_.data(), n) + ub);
     } else {
       gemv_axpy(p.H.data(), n, n, 0, n, x_.data(), w_.data());
@@ -979,12 +1055,13 @@ const Result& Solver::solve_padded(const Problem& p, Changes changes) {
   if (n > nmax_ || m > mmax_) resize(std::max(n, nmax_), std::max(m, mmax_));
   result_.warm_started = false;
   result_.direct = false;
-  if (!validate(p)) {
+  const auto invalid = [&]() -> const Result& {
     reset();
     x_.setZero();
     finish(p, Status::Invalid, 0);
     return result_;
-  }
+  };
+  if (!validate(p)) return invalid();
   const bool sizes_match = n == n_ && m == m_;
   const bool warm = keep_working_set_ && sizes_match;
   if (!warm) reset();
@@ -1002,15 +1079,9 @@ const Result& Solver::solve_padded(const Problem& p, Changes changes) {
   if (!same_matrices) {
     factor_valid_ = false;
     // new matrices: H finite, and C in compute_row_scale's pass over it (the rest was validated)
-    if (!all_finite(p.H.data(), p.H.size()) || !compute_row_scale(p)) {
-      reset();
-      x_.setZero();
-      finish(p, Status::Invalid, 0);
-      return result_;
-    }
+    if (!all_finite(p.H.data(), p.H.size()) || !compute_row_scale(p) || !compute_thresholds(p)) return invalid();
     n_ = n;
     m_ = m;
-    compute_thresholds(p);
     // the previous W (empty too: the unconstrained minimum) may still be the optimal one: then no
     // J is needed (Result::direct)
     if (warm && solve_working_set_directly(p)) {
@@ -1031,14 +1102,14 @@ const Result& Solver::solve_padded(const Problem& p, Changes changes) {
     if (warm) readd_working_set<NP>(p);
   } else {
     // same H and C: J and R still describe W; drop members whose side became unbounded
+    if (!compute_thresholds(p)) return invalid();
     for (int j = static_cast<int>(W_.size()) - 1; j >= 0; --j) {
-      if (!std::isfinite(rhs(p, W_[j]))) {
+      if (!std::isfinite(rhs(W_[j]))) {
         drop<NP>(j);
       } else {
-        W_[j].equality = is_equality(p, W_[j].k);
+        W_[j].equality = is_equality(W_[j].k);
       }
     }
-    compute_thresholds(p);
   }
   result_.warm_started = warm && !W_.empty();
 
@@ -1074,13 +1145,13 @@ const Result& Solver::solve_padded(const Problem& p, Changes changes) {
       x_fresh = true;
       continue;
     }
-    add.equality = is_equality(p, add.k);
-    const double b_add = rhs(p, add);
+    add.equality = is_equality(add.k);
+    const double b_add = rhs(add);
 
     // add `add` to W: partial (dual) steps drop blocking members until the full step is possible
     // (Goldfarb–Idnani, step 2)
     double u_add = 0.0;
-    for (;;) {
+    for (bool first_pass = true;; first_pass = false) {
       compute_d<NP>(p, add);
       const int q = static_cast<int>(W_.size());
       const double d2 = q < n ? reflector<NP>(n, q) : 0.0;
@@ -1107,7 +1178,10 @@ const Result& Solver::solve_padded(const Problem& p, Changes changes) {
         const double* Jq = J_.data() + static_cast<std::ptrdiff_t>(q) * np;
         for (int i = 0; i < np; ++i) z_[i] = hscale_ * w_[i] + a * Jq[i];
         const double zn = d2 * d2;
-        const double slack = normal_dot(p, add, x_.data()) - b_add;
+        // nᵀx: from the scan's s = C x on the first pass (x unchanged since), else recomputed
+        const double nx = first_pass ? (add.k < m ? add.sign * s_[add.k] : add.sign * x_[add.k - m])
+                                     : normal_dot(p, add, x_.data());
+        const double slack = nx - b_add;
         if (zn > 0.0) t2 = std::max(0.0, -slack / zn);
       }
       const double t = std::min(t1, t2);
@@ -1138,7 +1212,8 @@ const Result& Solver::solve_padded(const Problem& p, Changes changes) {
       drop<NP>(block);
     }
   }
-  finish(p, Status::Optimal, iterations);
+  // x_ and eqp_objective_ are from the last primal_dual_from_working_set
+  finish(p, Status::Optimal, iterations, true);
   return result_;
 }
 

@@ -209,7 +209,8 @@ struct KktResidual {
   double primal = 0.0;           // largest scaled violation of a row or bound
   double dual = 0.0;             // largest multiplier of the wrong sign (scaled)
   double complementarity = 0.0;  // largest |y|·slack (scaled)
-  double worst() const { return std::max({stationarity, primal, dual, complementarity}); }
+  double objective = 0.0;        // |Result::objective - (½xᵀHx + gᵀx)|, scaled by its terms
+  double worst() const { return std::max({stationarity, primal, dual, complementarity, objective}); }
 };
 
 // The KKT conditions of qp.hpp's sign convention, each scaled by the size of its terms.
@@ -224,6 +225,8 @@ inline KktResidual kkt_residual(const Problem& p, const Result& r) {
                                        (p.C.cwiseAbs().transpose() * r.y_rows.cwiseAbs()).lpNorm<Eigen::Infinity>(),
                                        r.y_bounds.lpNorm<Eigen::Infinity>()});
   k.stationarity = grad.lpNorm<Eigen::Infinity>() / scale;
+  const double quadratic = 0.5 * x.dot(Hx), linear = p.g.dot(x);
+  k.objective = std::abs(r.objective - (quadratic + linear)) / (1.0 + std::abs(quadratic) + std::abs(linear));
   const double xnorm = x.lpNorm<Eigen::Infinity>();
   const double ynorm = 1.0 + std::max(r.y_rows.size() ? r.y_rows.lpNorm<Eigen::Infinity>() : 0.0,
                                       r.y_bounds.lpNorm<Eigen::Infinity>());

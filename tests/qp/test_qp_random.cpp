@@ -380,5 +380,53 @@ TEST(QpRandom, NonFiniteDataIsInvalidAndHugeFiniteRowsAreNot) {
   EXPECT_LT((r.x - fresh.solve(gen.p).x).lpNorm<Eigen::Infinity>(), 1e-9);
 }
 
+// Sides that admit no x are `invalid`, on the path of a warm solve with the same H and C (only the
+// vectors checked) and on that of new matrices alike: l > u, a NaN, l = +∞ or u = -∞, in a row or a
+// bound, in the first pair of sides (the two-at-a-time pass) or the last (its tail); l = u and
+// infinities on the open sides are valid.
+TEST(QpRandom, SidesThatAdmitNoPointAreInvalidOnEveryPath) {
+  std::mt19937_64 rng(11);
+  RandomSpec s;
+  s.n = 7;  // odd: the bounds' pass has a tail
+  s.m = 9;  // and so has the rows'
+  s.active_rows = 2;
+  s.active_bounds = 1;
+  const Generated gen = random_qp(rng, s);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  struct Bad {
+    double lo, hi;
+  };
+  const Bad bads[] = {{1.0, 0.5}, {nan, 1.0}, {0.0, nan}, {kInf, kInf}, {-kInf, -kInf}, {kInf, 1e300}};
+  for (const bool new_matrices : {false, true}) {
+    for (const int where : {0, s.m - 1, s.m, s.m + s.n - 1}) {  // rows' first and last, bounds' first and last
+      for (const Bad& bad : bads) {
+        Solver solver;
+        ASSERT_EQ(solver.solve(gen.p).status, Status::Optimal);
+        Problem p = gen.p;
+        if (new_matrices) p.H(0, 0) *= 1.5;
+        double& lo = where < s.m ? p.l[where] : p.lb[where - s.m];
+        double& hi = where < s.m ? p.u[where] : p.ub[where - s.m];
+        lo = bad.lo;
+        hi = bad.hi;
+        EXPECT_EQ(solver.solve(p).status, Status::Invalid)
+            << "sides " << bad.lo << ", " << bad.hi << " at " << where << (new_matrices ? ", new H" : "");
+        EXPECT_TRUE(solver.result().active.empty());
+        const Result& r = solver.solve(gen.p);  // the next solve is cold and right
+        EXPECT_EQ(r.status, Status::Optimal);
+        EXPECT_FALSE(r.warm_started);
+      }
+      // valid: an equality, and a side open to infinity
+      for (const Bad good : {Bad{0.25, 0.25}, Bad{-kInf, kInf}, Bad{-kInf, 0.5}, Bad{0.5, kInf}}) {
+        Solver solver;
+        Problem p = gen.p;
+        if (new_matrices) p.H(0, 0) *= 1.5;
+        (where < s.m ? p.l[where] : p.lb[where - s.m]) = good.lo;
+        (where < s.m ? p.u[where] : p.ub[where - s.m]) = good.hi;
+        EXPECT_NE(solver.solve(p).status, Status::Invalid) << "sides " << good.lo << ", " << good.hi;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace duet::qp::testing

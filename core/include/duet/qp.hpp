@@ -110,30 +110,25 @@ class Solver {
   // so that the loops over J's columns have compile-time trip counts; NP = 0 is the run-time size.
   template <int NP> const Result& solve_padded(const Problem& p, Changes changes);
   bool validate(const Problem& p) const;
-  // l = u for row k < m, lb = ub for bound k - m
-  bool is_equality(const Problem& p, int k) const {
-    const int m = p.m();
-    return k < m ? p.l[k] == p.u[k] : p.lb[k - m] == p.ub[k - m];
-  }
+  // l = u for row k < m, lb = ub for bound k - m (from sides_: valid after compute_thresholds)
+  bool is_equality(int k) const { return sides_[k] == -sides_[k + sides_stride_]; }
   template <int NP> bool factorize(const Problem& p);  // L Lᵀ = H, J = L⁻ᵀ
   bool compute_row_scale(const Problem& p);   // 1/‖c_i‖; false for a NaN or ±∞ in C
   double normal_dot(const Problem& p, const Active& a, const double* v) const;  // nᵀv
-  // b of nᵀx ≥ b: l_k or -u_k for a row, lb or -ub for a bound
-  double rhs(const Problem& p, const Active& a) const {
-    const int m = p.m();
-    if (a.k >= m) return a.sign > 0 ? p.lb[a.k - m] : -p.ub[a.k - m];
-    return a.sign > 0 ? p.l[a.k] : -p.u[a.k];
-  }
+  // b of nᵀx ≥ b: l_k or -u_k for a row, lb or -ub for a bound; an index, not a branch (W mixes
+  // rows, bounds and sides unpredictably)
+  double rhs(const Active& a) const { return sides_[a.k + ((1 - a.sign) >> 1) * sides_stride_]; }
   template <int NP> void compute_d(const Problem& p, const Active& a);           // d = Jᵀn
   template <int NP> double reflector(int n, int q);  // Householder vector of d₂, w = J₂v; ‖d₂‖
   template <int NP> void add_column(int n);          // J₂ ← J₂P, R(:,q) = [d₁; ‖d₂‖]
   template <int NP> void drop(int pos);               // remove W[pos], re-triangularise R, rotate J
   template <int NP> void readd_working_set(const Problem& p);  // warm start on new H, C
   template <int NP> void primal_dual_from_working_set(const Problem& p);  // x, u on W (EQP)
-  void compute_thresholds(const Problem& p);  // lo_, hi_
+  bool compute_thresholds(const Problem& p);  // lo_, hi_, sides_; false for an invalid l, u, lb or ub
   double most_violated(const Problem& p, Active& add);  // s = C x and the scan; 0 when none is violated
   bool solve_working_set_directly(const Problem& p);    // Result::direct
-  void finish(const Problem& p, Status s, int iterations);
+  // Result from x_, u_ and W; objective_known: eqp_objective_ is the objective at x_
+  void finish(const Problem& p, Status s, int iterations, bool objective_known = false);
 
   Result result_;
   int nmax_ = 0, mmax_ = 0;  // sized capacity
@@ -152,8 +147,12 @@ class Solver {
   VectorXd row_scale_;        // m: 1/‖c_i‖ (1 for a zero row)
   VectorXd x_, s_, d_, z_, r_, u_, v_, w_, g_;  // iterate, C x, Jᵀn, step, R⁻¹d, multipliers, scratch, g
   VectorXd hv_;               // the Householder vector of the pending add (scaled)
+  double eqp_objective_ = 0.0;  // ½xᵀHx + gᵀx at the x of primal_dual_from_working_set
   double hbeta_ = 0.0, hscale_ = 1.0, hsigma_ = 0.0;  // its β, scale and ‖d₂‖/scale
   VectorXd lo_, hi_;          // m + n: the scan's thresholds, l/‖c‖ - tol(1 + |l|/‖c‖), u/‖c‖ + ...
+  // 2(m + n): b of either side of constraint k, l_k (or lb) at k, -u_k (or -ub) at k + m + n
+  VectorXd sides_;
+  int sides_stride_ = 0;  // m + n
   VectorXd free_;             // m + n: 1 outside the working set, 0 in it
   VectorXd scan_;             // m + n: the scaled excess of each constraint over its threshold
   std::vector<Active> W_;            // the working set, capacity n
