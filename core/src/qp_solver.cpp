@@ -39,6 +39,13 @@ constexpr int kRefactorAfterUpdates = 20000;
 // its squared length (a distance above 1e-3 of the length)
 constexpr double kDirectPivot = 1e-6;
 
+// [NUMERIC] the float scan (Solver::float_scan_rows) verifies in double at most this many rows whose
+// upper bound says "maybe violated" before it leaves the call to the double scan
+constexpr int kFloatScanRetries = 8;
+// the scans of one C in double before its Ĉ in float is built (a solve that ends sooner, as warm
+// starts on new matrices mostly do, does not pay for it)
+constexpr int kDoubleScansBeforeFloat = 2;
+
 // n rounded up to a multiple of 4: the leading dimension of J and R
 constexpr int pad4(int n) { return (n + 3) & ~3; }
 
@@ -317,6 +324,39 @@ inline bool side_thresholds(const double* l, const double* u, const double* s, i
   return valid;
 }
 
+// Four floats in one SSE register, and two of them (for the conversion to a Pack of doubles)
+using FPack = float __attribute__((vector_size(16)));
+using FPair = float __attribute__((vector_size(8)));
+inline FPack load_fpack(const float* a) {
+  FPack v;
+  std::memcpy(&v, a, sizeof v);
+  return v;
+}
+inline Pack load_fpair_as_pack(const float* a) {
+  FPair v;
+  std::memcpy(&v, a, sizeof v);
+  return __builtin_convertvector(v, Pack);
+}
+
+// v(i0 : i0 + 4B) = Ĉ x in single precision, Ĉ column-major with leading dimension ld (a multiple of 4),
+// 4B accumulators in B registers across the n columns
+template <int B>
+inline void float_product_rows(const float* Cf, int ld, int n, const float* xf, float* vf, int i0) {
+  FPack acc[B];
+#pragma GCC unroll 16
+  for (int k = 0; k < B; ++k) acc[k] = FPack{0.0f, 0.0f, 0.0f, 0.0f};
+  const float* Ci = Cf + i0;
+  for (int c = 0; c < n; ++c) {
+    const float xc = xf[c];
+    const FPack xv = FPack{xc, xc, xc, xc};
+    const float* Cc = Ci + static_cast<std::ptrdiff_t>(c) * ld;
+#pragma GCC unroll 16
+    for (int k = 0; k < B; ++k) acc[k] += xv * load_fpack(Cc + 4 * k);
+  }
+#pragma GCC unroll 16
+  for (int k = 0; k < B; ++k) std::memcpy(vf + i0 + 4 * k, &acc[k], sizeof acc[k]);
+}
+
 // y = A(:, c0:c1) x(c0:c1) for the NP×NP column-major A of a solve instantiated for NP: the rows in
 // registers (NP/2 packs, in two halves above 24 rows) across the columns, one store at the end
 template <int NP, int Rows = (NP > 24 ? NP / 2 : NP)>
@@ -337,27 +377,30 @@ inline void gemv_rows(const double* A, int c0, int c1, const double* x, double* 
   }
 }
 
-// y = Aᵀx for the NP×NP column-major A: two columns at a time, each a sum of NP/2 pack products in
-// two chains
+// y = Aᵀx for the NP×NP column-major A: four columns at a time (sharing the loads of x), each a
+// sum of NP/2 pack products in two chains
 template <int NP>
 inline void gemv_t_cols(const double* A, const double* x, double* y) {
   static_assert(NP % 4 == 0);
-  for (int c = 0; c < NP; c += 2) {
+  for (int c = 0; c < NP; c += 4) {
     const double* A0 = A + static_cast<std::ptrdiff_t>(c) * NP;
-    const double* A1 = A0 + NP;
-    Pack s0 = broadcast(0.0), s1 = s0, t0 = s0, t1 = s0;
+    Pack s[4], t[4];
+#pragma GCC unroll 4
+    for (int k = 0; k < 4; ++k) s[k] = t[k] = broadcast(0.0);
 #pragma GCC unroll 16
-    for (int k = 0; k < NP / 2; k += 2) {
-      const Pack xa = load_pack(x + 2 * k), xb = load_pack(x + 2 * k + 2);
-      s0 += load_pack(A0 + 2 * k) * xa;
-      t0 += load_pack(A0 + 2 * k + 2) * xb;
-      s1 += load_pack(A1 + 2 * k) * xa;
-      t1 += load_pack(A1 + 2 * k + 2) * xb;
+    for (int i = 0; i < NP; i += 4) {
+      const Pack xa = load_pack(x + i), xb = load_pack(x + i + 2);
+#pragma GCC unroll 4
+      for (int k = 0; k < 4; ++k) {
+        s[k] += load_pack(A0 + k * NP + i) * xa;
+        t[k] += load_pack(A0 + k * NP + i + 2) * xb;
+      }
     }
-    s0 += t0;
-    s1 += t1;
-    y[c] = s0[0] + s0[1];
-    y[c + 1] = s1[0] + s1[1];
+#pragma GCC unroll 4
+    for (int k = 0; k < 4; ++k) {
+      const Pack sum = s[k] + t[k];
+      y[c + k] = sum[0] + sum[1];
+    }
   }
 }
 
@@ -436,6 +479,8 @@ void Solver::resize(int n, int m) {
   const int npmax = std::max(pad4(nmax_), 4);
   J_.setZero(static_cast<Eigen::Index>(npmax) * npmax);
   R_.setZero(static_cast<Eigen::Index>(npmax) * npmax);
+  T_.setZero(static_cast<Eigen::Index>(npmax) * npmax);
+  rinv_matrix_valid_ = false;
   rinv_.setZero(npmax);
   H_seen_.resize(static_cast<Eigen::Index>(nmax_) * nmax_);
   C_seen_.resize(static_cast<Eigen::Index>(mmax_) * nmax_);
@@ -457,6 +502,11 @@ void Solver::resize(int n, int m) {
   sides_.resize(2 * (mmax_ + nmax_));
   free_.setOnes(mmax_ + nmax_);
   scan_.resize(mmax_ + nmax_);
+  float_rows_.setZero(static_cast<Eigen::Index>(pad4(mmax_)) * nmax_);
+  float_row_l1_.setZero(pad4(mmax_));
+  float_s_.setZero(pad4(mmax_));
+  float_x_.setZero(nmax_);
+  float_rows_valid_ = false;
   result_.active.reserve(nmax_);
   // nt = nf + qr ≤ 2n (qr ≤ nf ≤ n), leading dimension pad4(nt + 1)
   eqp_G_.resize(static_cast<Eigen::Index>(pad4(2 * nmax_ + 1)) * (2 * nmax_));
@@ -476,6 +526,7 @@ void Solver::resize(int n, int m) {
 void Solver::reset() {
   for (const Active& a : W_) free_[a.k] = 1.0;
   W_.clear();
+  rinv_matrix_valid_ = false;
   keep_working_set_ = false;
 }
 
@@ -498,6 +549,7 @@ bool Solver::factorize(const Problem& p) {
   np_ = np;
   double* L = R_.data();
   double* J = J_.data();
+  rinv_matrix_valid_ = false;
   double hmax = 0.0;
   for (int j = 0; j < n; ++j) hmax = std::max(hmax, std::abs(p.H(j, j)));
   for (int j = 0; j < n; ++j) {
@@ -567,13 +619,61 @@ bool Solver::compute_row_scale(const Problem& p) {
   return true;
 }
 
-double Solver::normal_dot(const Problem& p, const Active& a, const double* v) const {
+namespace {
+// c_kᵀx in the order of the double scan's sums (to its bits)
+inline double row_dot(const Problem& p, int k, const double* x) {
   const int n = p.n(), m = p.m();
-  if (a.k >= m) return a.sign * v[a.k - m];
-  const double* c = p.C.data() + a.k;
+  const double* c = p.C.data() + k;
   double sum = 0.0;
-  for (int j = 0; j < n; ++j) sum += c[static_cast<std::ptrdiff_t>(j) * m] * v[j];
-  return a.sign * sum;
+  for (int j = 0; j < n; ++j) sum += c[static_cast<std::ptrdiff_t>(j) * m] * x[j];
+  return sum;
+}
+}  // namespace
+
+// Ĉ = float(diag(1/‖c_i‖) C) for the float scan, column-major with leading dimension pad4(m) (zero
+// padding rows), and ‖ĉ_i‖₁ of the rounded rows, for its bound
+void Solver::build_float_rows(const Problem& p) {
+  const int n = p.n(), m = p.m(), ld = pad4(m);
+  const double* sc = row_scale_.data();
+  const double* C = p.C.data();
+  float* Cf = float_rows_.data();
+  double* a1 = float_row_l1_.data();
+  // two rows at a time across the columns, their ‖ĉ‖₁ in a register; from the double ĉ, raised by
+  // more than the rounding to float and the sum's own can add (1 + 2⁻²⁴ and n·2⁻⁵³)
+  constexpr double kRoundedUp = 1.0 + 0x1p-22;
+  const auto rows = [&](int i) {
+    const Pack scale = load_pack(sc + i);
+    Pack sum = broadcast(0.0);
+    for (int j = 0; j < n; ++j) {
+      const Pack c = load_pack(C + static_cast<std::ptrdiff_t>(j) * m + i) * scale;
+      const FPair f = __builtin_convertvector(c, FPair);
+      std::memcpy(Cf + static_cast<std::ptrdiff_t>(j) * ld + i, &f, sizeof f);
+      sum += max_pack(c, -c);
+    }
+    store_pack(a1 + i, sum * broadcast(kRoundedUp));
+  };
+  int i = 0;
+  for (; i + 2 <= m; i += 2) rows(i);
+  for (; i < m; ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const double c = C[static_cast<std::ptrdiff_t>(j) * m + i] * sc[i];
+      Cf[static_cast<std::ptrdiff_t>(j) * ld + i] = static_cast<float>(c);
+      sum += std::abs(c);
+    }
+    a1[i] = sum * kRoundedUp;
+  }
+  // the zero padding rows
+  for (; i < ld; ++i) {
+    for (int j = 0; j < n; ++j) Cf[static_cast<std::ptrdiff_t>(j) * ld + i] = 0.0f;
+  }
+  float_rows_valid_ = true;
+}
+
+double Solver::normal_dot(const Problem& p, const Active& a, const double* v) const {
+  const int m = p.m();
+  if (a.k >= m) return a.sign * v[a.k - m];
+  return a.sign * row_dot(p, a.k, v);
 }
 
 // d = Jᵀ n. A bound's normal is ±e_j: d is ± row j of J (np loads instead of np² multiply-adds).
@@ -651,6 +751,7 @@ void Solver::add_column(int n) {
   for (int i = 0; i < q; ++i) Rq[i] = d_[i];
   Rq[q] = hscale_ * hsigma_;
   rinv_[q] = 1.0 / Rq[q];
+  rinv_matrix_valid_ = false;
   ++updates_since_factorization_;
 }
 
@@ -671,6 +772,7 @@ void Solver::drop(int pos) {
     for (int i = 0; i <= j + 1; ++i) Rj[i] = Rn[i];
   }
   W_.pop_back();
+  rinv_matrix_valid_ = false;
   double* J = J_.data();
   for (int j = pos; j < q - 1; ++j) {
     double* Rj = Rc(j);
@@ -730,13 +832,14 @@ void Solver::primal_dual_from_working_set(const Problem& p) {
   gemv_t<NP>(J, np, g_.data(), z_.data());
   // v = R⁻ᵀ b (b_W gathered in r_, free here); w = [v; -z₂]; x = J w
   for (int j = 0; j < q; ++j) r_[j] = rhs(W_[j]);
-  forward_substitute_transposed(R, np, rinv_.data(), q, r_.data(), v_.data());
+  if (rinv_matrix_valid_) {
+    multiply_rinv_transposed(q, r_.data(), v_.data());
+  } else {
+    forward_substitute_transposed(R, np, rinv_.data(), q, r_.data(), v_.data());
+  }
   for (int i = 0; i < q; ++i) w_[i] = v_[i];
   for (int i = q; i < np; ++i) w_[i] = -z_[i];
   gemv<NP>(J, np, np, 0, n, w_.data(), x_.data());
-  // u = R⁻¹ (v + z₁) (back substitution)
-  for (int i = 0; i < q; ++i) u_[i] = v_[i] + z_[i];
-  back_substitute(R, np, rinv_.data(), q, u_.data());
   // the objective at x = J w: ½xᵀHx + gᵀx = ½wᵀw + zᵀw, as H = J⁻ᵀJ⁻¹ and gᵀJ = zᵀ
   double f0 = 0.0, f1 = 0.0;
   for (int i = 0; i < np; i += 2) {
@@ -744,6 +847,46 @@ void Solver::primal_dual_from_working_set(const Problem& p) {
     f1 += w_[i + 1] * (0.5 * w_[i + 1] + z_[i + 1]);
   }
   eqp_objective_ = f0 + f1;
+  // u = R⁻¹ (v + z₁)
+  if (rinv_matrix_valid_) {
+    for (int i = 0; i < q; ++i) w_[i] = v_[i] + z_[i];  // (w is free again)
+    gemv_axpy(T_.data(), np, pad4(q), 0, q, w_.data(), u_.data());
+  } else {
+    for (int i = 0; i < q; ++i) u_[i] = v_[i] + z_[i];
+    back_substitute(R, np, rinv_.data(), q, u_.data());
+  }
+}
+
+// T = R⁻¹, column j by back substitution: R T(:, j) = e_j gives T(j, j) = 1/R(j, j) and
+// T(0:j, j) = -R(0:j, 0:j)⁻¹ R(0:j, j) / R(j, j). Zero below the diagonal down to row pad4(q), so that
+// the products with T run over whole packs.
+template <int NP>
+void Solver::invert_r() {
+  const int q = static_cast<int>(W_.size());
+  const int np = len<NP>(np_), qp = pad4(q);
+  const double* R = R_.data();
+  for (int j = 0; j < q; ++j) {
+    double* Tj = T_.data() + static_cast<std::ptrdiff_t>(j) * np;
+    const double* Rj = R + static_cast<std::ptrdiff_t>(j) * np;
+    for (int i = 0; i < j; ++i) Tj[i] = -Rj[i] * rinv_[j];
+    Tj[j] = rinv_[j];
+    for (int i = j + 1; i < qp; ++i) Tj[i] = 0.0;
+    back_substitute(R, np, rinv_.data(), j, Tj);
+  }
+  rinv_matrix_valid_ = true;
+}
+
+// v = Tᵀb = R⁻ᵀb with the T of invert_r(): v_j = T(0:j+1, j)ᵀ b, four columns per pass over b (b is
+// read to row pad4(q), where it must be finite: the entries past q meet T's zeros)
+void Solver::multiply_rinv_transposed(int q, double* b, double* v) const {
+  const int np = np_;
+  for (int i = q; i < pad4(q); ++i) b[i] = 0.0;
+  int j = 0;
+  for (; j + 4 <= q; j += 4) {
+    const double* T0 = T_.data() + static_cast<std::ptrdiff_t>(j) * np;
+    dot4(T0, T0 + np, T0 + 2 * np, T0 + 3 * np, b, j + 4, v + j);
+  }
+  for (; j < q; ++j) v[j] = dot(T_.data() + static_cast<std::ptrdiff_t>(j) * np, b, j + 1);
 }
 
 // The thresholds of the scan, scaled by 1/‖c_i‖: side l of row i is violated when
@@ -764,17 +907,26 @@ bool Solver::compute_thresholds(const Problem& p) {
 
 // The most violated constraint outside W (violation scaled by 1/‖c_i‖) in `add`, and its scaled
 // excess over the threshold; 0 when x satisfies every constraint. Computes s = C x on the way.
-double Solver::most_violated(const Problem& p, Active& add) {
+double Solver::most_violated(const Problem& p, Active& add, bool allow_float) {
   const int n = p.n(), m = p.m();
   const double *lo = lo_.data(), *hi = hi_.data(), *fr = free_.data();
   const double *sc = row_scale_.data(), *x = x_.data();
   double* sv = s_.data();
   double* cand = scan_.data();
-  // rows: s = C x and the excess over the thresholds (0 within them, 0 for members of W) in one
-  // row-blocked pass; 26 rows per block (13 registers of accumulators), 8 or 2 for fewer rows
   ScanBest best;
   const double* C = p.C.data();
-  if (m >= 26) {
+  // Ĉ in float is built for the C of J (not on the direct path) once it has been scanned a few
+  // times: its build costs about five double scans of the rows' savings
+  allow_float = allow_float && settings.float_scan;
+  if (allow_float && !float_rows_valid_ && factor_valid_ && m > 0 && ++double_scans_ > kDoubleScansBeforeFloat) {
+    build_float_rows(p);
+  }
+  // rows in single precision, each judged by an upper bound of its excess, when Ĉ is built and x in
+  // range (see float_scan_rows)
+  const bool by_bound = allow_float && float_rows_valid_ && m > 0 && float_scan_rows(n, m, best.value, best.first);
+  if (by_bound) {
+    // (the rows' upper bounds are in cand, their block maxima in best)
+  } else if (m >= 26) {
     scan_row_blocks<13>(C, m, n, x, sc, lo, hi, fr, sv, cand, best);
   } else if (m >= 8) {
     scan_row_blocks<4>(C, m, n, x, sc, lo, hi, fr, sv, cand, best);
@@ -813,10 +965,83 @@ double Solver::most_violated(const Problem& p, Active& add) {
   // the first entry of the best block that holds its value
   int k = best.first;
   while (cand[k] != best.value) ++k;
+  double excess = best.value;
+  if (by_bound) {
+    // the largest upper bound: a bound's excess is exact; a row's is computed in double (as the
+    // double scan would, to the same bits) and, when the row holds after all, the next largest
+    // upper bound is taken. [NUMERIC] after kFloatScanRetries rows that hold, the double scan
+    for (int tries = 0; k < m; ++tries) {
+      if (tries == kFloatScanRetries) return most_violated(p, add, false);
+      sv[k] = row_dot(p, k, x);
+      const double v = sv[k] * sc[k];
+      excess = std::max(std::max(lo[k] - v, v - hi[k]), 0.0);
+      if (excess > 0.0) break;
+      cand[k] = 0.0;
+      k = static_cast<int>(std::max_element(cand, cand + m + n) - cand);
+      excess = cand[k];
+      if (!(excess > 0.0)) return 0.0;
+    }
+  }
   // the side: the upper one when its excess is the larger (the lower one on a tie)
   const double v = k < m ? sv[k] * sc[k] : x[k - m];
   add = {k, v - hi[k] > lo[k] - v ? -1 : 1, false};
-  return best.value;
+  return excess;
+}
+
+// The rows of the scan from Ĉ = float(diag(1/‖c_i‖) C) and float(x): v_f = Ĉx in single precision
+// (half the loads and multiply-adds of the double pass), then in double the excess of v_f over the
+// thresholds plus β_i = γ ‖ĉ_i‖₁ ‖x‖∞, γ = 1.01 (n + 3) 2⁻²⁴: the n + 3 roundings of the conversions
+// and the float multiply-adds can move v_f by less than β_i from ĉ_iᵀx, so max(excess_f + β_i, 0)·free
+// in cand bounds the exact excess from above and a row whose bound is 0 holds. False (nothing
+// done) when x is beyond 1e30 or not finite, where the bound would not hold.
+bool Solver::float_scan_rows(int n, int m, double& best_value, int& best_first) {
+  ScanBest best;
+  const double* x = x_.data();
+  double xmax = 0.0;
+  for (int j = 0; j < n; ++j) xmax = std::max(xmax, std::abs(x[j]));
+  // [NUMERIC] float's range is 3.4e38: √n·1e30 stays well inside it
+  if (!(xmax <= 1e30)) return false;
+  float* xf = float_x_.data();
+  for (int j = 0; j < n; ++j) xf[j] = static_cast<float>(x[j]);
+  const int ld = pad4(m);
+  const float* Cf = float_rows_.data();
+  float* vf = float_s_.data();
+  int i0 = 0;
+  for (; i0 + 52 <= ld; i0 += 52) float_product_rows<13>(Cf, ld, n, xf, vf, i0);
+  for (; i0 + 16 <= ld; i0 += 16) float_product_rows<4>(Cf, ld, n, xf, vf, i0);
+  for (; i0 < ld; i0 += 4) float_product_rows<1>(Cf, ld, n, xf, vf, i0);
+  // [NUMERIC] the absolute term covers float underflow (each rounding below 2⁻¹²⁶ errs by < 1e-45)
+  const double gamma = 1.01 * (n + 3) * 0x1p-24;
+  const Pack gx = broadcast(gamma * xmax), tiny = broadcast((n + 3) * 1e-44), zero = broadcast(0.0);
+  const double *lo = lo_.data(), *hi = hi_.data(), *fr = free_.data(), *a1 = float_row_l1_.data();
+  double* cand = scan_.data();
+  // pairs of rows (for an odd m the last pair ends at row m, its first row done twice to the same
+  // bits; a single row alone), the largest of each 26 rows kept for the search
+  const auto upper_bounds = [&](int i) {
+    const Pack v = load_fpair_as_pack(vf + i);
+    const Pack e = max_pack(load_pack(lo + i) - v, v - load_pack(hi + i)) + (load_pack(a1 + i) * gx + tiny);
+    const Pack c = max_pack(e, zero) * load_pack(fr + i);
+    store_pack(cand + i, c);
+    return c;
+  };
+  if (m == 1) {
+    const double v = vf[0];
+    cand[0] = std::max(std::max(lo[0] - v, v - hi[0]) + (a1[0] * gx[0] + tiny[0]), 0.0) * fr[0];
+    best_value = cand[0];
+    best_first = 0;
+    return true;
+  }
+  for (int first = 0; first < m; first += 26) {
+    const int last = std::min(first + 26, m);  // rows first … last - 1
+    Pack block_max = zero;
+    int i = first;
+    for (; i + 2 <= last; i += 2) block_max = max_pack(block_max, upper_bounds(i));
+    if (i < last) block_max = max_pack(block_max, upper_bounds(last - 2));
+    best.take(block_max, first);
+  }
+  best_value = best.value;
+  best_first = best.first;
+  return true;
 }
 
 // A warm start on a new H or C (Result::direct): before any J is built, the previous working set W
@@ -1012,6 +1237,7 @@ void Solver::finish(const Problem& p, Status status, int iterations, bool object
         double* Rj = R_.data() + static_cast<std::ptrdiff_t>(j) * np_;
         for (int i = 0; i <= j; ++i) Rj[i] = -Rj[i];
         rinv_[j] = -rinv_[j];
+        rinv_matrix_valid_ = false;
       }
     }
     // Hx + g = Σ u_j n_j = Σ u_j sign_j c_j, and the contract's y = -u·sign
@@ -1078,6 +1304,8 @@ const Result& Solver::solve_padded(const Problem& p, Changes changes) {
   assert(!same_matrices || matrices_seen());
   if (!same_matrices) {
     factor_valid_ = false;
+    float_rows_valid_ = false;
+    double_scans_ = 0;
     // new matrices: H finite, and C in compute_row_scale's pass over it (the rest was validated)
     if (!all_finite(p.H.data(), p.H.size()) || !compute_row_scale(p) || !compute_thresholds(p)) return invalid();
     n_ = n;
@@ -1110,6 +1338,8 @@ const Result& Solver::solve_padded(const Problem& p, Changes changes) {
         W_[j].equality = is_equality(W_[j].k);
       }
     }
+    // W carried over on the same R: its inverse serves this solve and, while W holds, the next ones
+    if (!rinv_matrix_valid_ && !W_.empty()) invert_r<NP>();
   }
   result_.warm_started = warm && !W_.empty();
 

@@ -380,6 +380,63 @@ TEST(QpRandom, NonFiniteDataIsInvalidAndHugeFiniteRowsAreNot) {
   EXPECT_LT((r.x - fresh.solve(gen.p).x).lpNorm<Eigen::Infinity>(), 1e-9);
 }
 
+// The float scan (Settings::float_scan, the default) against every scan in double, on the random
+// problems of the 10,000 (duplicated, combined and zero rows among them: the rows its bound leaves in
+// doubt), each solved cold and then warm on the same H and C with moved vectors (where Ĉ is kept):
+// the same status and, at the optimum, KKT to 1e-9 for both and the same x to 1e-9. Then a problem
+// scaled so that x passes 1e30, where the float scan must stand aside.
+TEST(QpRandom, FloatScanAgreesWithTheDoubleScan) {
+  std::mt19937_64 rng(31);
+  std::normal_distribution<double> N01;
+  Solver with_float, in_double;
+  in_double.settings.float_scan = false;
+  const int count = scaled(3000);
+  int identical = 0, compared = 0;
+  const auto compare = [&](const Problem& p, const char* what, int t) {
+    const Result rf = with_float.solve(p);
+    const Result& rd = in_double.solve(p);
+    ASSERT_EQ(rf.status, rd.status) << what << " problem " << t;
+    if (rd.status != Status::Optimal) return;
+    ++compared;
+    identical += rf.x == rd.x;
+    EXPECT_LT(kkt_residual(p, rf).worst(), 1e-9) << what << " problem " << t;
+    EXPECT_LT(kkt_residual(p, rd).worst(), 1e-9) << what << " problem " << t;
+    EXPECT_LT((rf.x - rd.x).lpNorm<Eigen::Infinity>(), 1e-9 * (1.0 + rd.x.lpNorm<Eigen::Infinity>()))
+        << what << " problem " << t;
+  };
+  for (int t = 0; t < count; ++t) {
+    const RandomSpec s = random_spec(rng);
+    Generated gen = random_qp(rng, s);
+    with_float.reset();
+    in_double.reset();
+    compare(gen.p, "cold", t);
+    for (int step = 0; step < 3; ++step) {
+      drift_vectors(rng, N01, gen.p);
+      compare(gen.p, "warm", t);
+    }
+  }
+  std::printf("x bit for bit the same in %d of %d optimal solves\n", identical, compared);
+  EXPECT_GT(compared, count * 3);
+  // x beyond 1e30: g and the sides scaled by 1e32 scale x* alike
+  RandomSpec s;
+  s.n = 9;
+  s.m = 12;
+  s.active_rows = 3;
+  s.active_bounds = 2;
+  Generated gen = random_qp(rng, s);
+  Problem big = gen.p;
+  for (VectorXd* v : {&big.g, &big.l, &big.u, &big.lb, &big.ub}) *v *= 1e32;
+  with_float.reset();
+  in_double.reset();
+  const Result rf = with_float.solve(big);
+  const Result& rd = in_double.solve(big);
+  ASSERT_EQ(rf.status, Status::Optimal);
+  ASSERT_EQ(rd.status, Status::Optimal);
+  EXPECT_GT(rd.x.lpNorm<Eigen::Infinity>(), 1e30);
+  EXPECT_LT((rf.x - rd.x).lpNorm<Eigen::Infinity>(), 1e-9 * rd.x.lpNorm<Eigen::Infinity>());
+  EXPECT_LT((rf.x / 1e32 - gen.x_star).lpNorm<Eigen::Infinity>(), 1e-6 * (1.0 + gen.x_star.lpNorm<Eigen::Infinity>()));
+}
+
 // Sides that admit no x are `invalid`, on the path of a warm solve with the same H and C (only the
 // vectors checked) and on that of new matrices alike: l > u, a NaN, l = +∞ or u = -∞, in a row or a
 // bound, in the first pair of sides (the two-at-a-time pass) or the last (its tail); l = u and

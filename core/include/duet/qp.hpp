@@ -52,6 +52,10 @@ struct Settings {
   int max_iterations = 1000;
   double feasibility_tol = 1e-9;  // [NUMERIC] a constraint violated by less counts as satisfied
   double pivot_tol = 1e-12;       // [NUMERIC] below this a new active row is linearly dependent
+  // judge the rows of the scan from C x in single precision with a proven bound on its error, and
+  // only the rows the bound leaves in doubt in double (docs/qp.md "The float scan"); false: every
+  // scan in double. The decisions are those of the double scan either way.
+  bool float_scan = true;
 };
 
 struct Result {
@@ -124,8 +128,14 @@ class Solver {
   template <int NP> void drop(int pos);               // remove W[pos], re-triangularise R, rotate J
   template <int NP> void readd_working_set(const Problem& p);  // warm start on new H, C
   template <int NP> void primal_dual_from_working_set(const Problem& p);  // x, u on W (EQP)
+  template <int NP> void invert_r();  // T_ = R⁻¹ for the EQP of an unchanged W
+  void multiply_rinv_transposed(int q, double* b, double* v) const;  // v = R⁻ᵀb with T_
   bool compute_thresholds(const Problem& p);  // lo_, hi_, sides_; false for an invalid l, u, lb or ub
-  double most_violated(const Problem& p, Active& add);  // s = C x and the scan; 0 when none is violated
+  // s = C x and the scan; 0 when none is violated. allow_float: the rows may be judged by Ĉ in float
+  double most_violated(const Problem& p, Active& add, bool allow_float = true);
+  // the rows' upper bounds from Ĉ in float, with the largest and the first row of its block
+  bool float_scan_rows(int n, int m, double& best_value, int& best_first);
+  void build_float_rows(const Problem& p);             // Ĉ = float(diag(1/‖c_i‖) C), ‖ĉ_i‖₁
   bool solve_working_set_directly(const Problem& p);    // Result::direct
   // Result from x_, u_ and W; objective_known: eqp_objective_ is the objective at x_
   void finish(const Problem& p, Status s, int iterations, bool objective_known = false);
@@ -143,6 +153,10 @@ class Solver {
   VectorXd J_;  // J = L⁻ᵀQ (Goldfarb–Idnani 1983, §3), column-major np×np
   VectorXd R_;  // upper triangular: Qᵀ L⁻¹ N_W = [R; 0], column-major, leading dimension np
   VectorXd rinv_;             // 1 / R(j, j)
+  // R⁻¹ (leading dimension np) while rinv_matrix_valid_: built when a warm start finds W on the same
+  // R, dropped by any change of R; the EQP then multiplies by it instead of substituting
+  VectorXd T_;
+  bool rinv_matrix_valid_ = false;
   VectorXd H_seen_, C_seen_;  // the matrices J_ was built from, to detect an unchanged H, C
   VectorXd row_scale_;        // m: 1/‖c_i‖ (1 for a zero row)
   VectorXd x_, s_, d_, z_, r_, u_, v_, w_, g_;  // iterate, C x, Jᵀn, step, R⁻¹d, multipliers, scratch, g
@@ -155,6 +169,11 @@ class Solver {
   int sides_stride_ = 0;  // m + n
   VectorXd free_;             // m + n: 1 outside the working set, 0 in it
   VectorXd scan_;             // m + n: the scaled excess of each constraint over its threshold
+  // the float scan's rows: Ĉ (pad4(m)×n, built with J), ‖ĉ_i‖₁, Ĉx and x in float
+  Eigen::VectorXf float_rows_, float_s_, float_x_;
+  VectorXd float_row_l1_;
+  bool float_rows_valid_ = false;  // float_rows_ is Ĉ of the C that J was built with
+  int double_scans_ = 0;           // scans of this C in double so far
   std::vector<Active> W_;            // the working set, capacity n
   std::vector<Active> W_old_;        // scratch for readd_working_set
   // solve_working_set_directly: G = [H_FF N_F; N_Fᵀ 0] with its border row, overwritten by L of
