@@ -54,7 +54,8 @@ struct Settings {
   double pivot_tol = 1e-12;       // [NUMERIC] below this a new active row is linearly dependent
   // judge the rows of the scan from C x in single precision with a proven bound on its error, and
   // only the rows the bound leaves in doubt in double (docs/qp.md "The float scan"); false: every
-  // scan in double. The decisions are those of the double scan either way.
+  // scan in double. Either way every constraint added is violated, and every optimum declared
+  // passes, by the double scan's test.
   bool float_scan = true;
 };
 
