@@ -787,6 +787,11 @@ void Solver::drop(int pos) {
       Rk[j + 1] = G.c * b - G.s * a;
     }
     rotate_columns<NP>(J + static_cast<std::ptrdiff_t>(j) * np, J + static_cast<std::ptrdiff_t>(j + 1) * np, np, G);
+    // d = Jᵀn of the constraint being added turns with J's columns (a partial step then goes on
+    // without recomputing it; elsewhere d is scratch)
+    const double da = d_[j], db = d_[j + 1];
+    d_[j] = G.c * da + G.s * db;
+    d_[j + 1] = G.c * db - G.s * da;
   }
   ++updates_since_factorization_;
 }
@@ -1381,8 +1386,8 @@ const Result& Solver::solve_padded(const Problem& p, Changes changes) {
     // add `add` to W: partial (dual) steps drop blocking members until the full step is possible
     // (Goldfarb–Idnani, step 2)
     double u_add = 0.0;
+    compute_d<NP>(p, add);  // and after each drop below, turned with J by drop()
     for (bool first_pass = true;; first_pass = false) {
-      compute_d<NP>(p, add);
       const int q = static_cast<int>(W_.size());
       const double d2 = q < n ? reflector<NP>(n, q) : 0.0;
       const double d1 = dot(d_.data(), d_.data(), q);
