@@ -631,7 +631,7 @@ inline double row_dot(const Problem& p, int k, const double* x) {
 }  // namespace
 
 // Ĉ = float(diag(1/‖c_i‖) C) for the float scan, column-major with leading dimension pad4(m) (zero
-// padding rows), and ‖ĉ_i‖₁ of the rounded rows, for its bound
+// padding rows), and ‖ĉ_i‖₁ for its bound
 void Solver::build_float_rows(const Problem& p) {
   const int n = p.n(), m = p.m(), ld = pad4(m);
   const double* sc = row_scale_.data();
@@ -881,11 +881,10 @@ void Solver::invert_r() {
   rinv_matrix_valid_ = true;
 }
 
-// v = Tᵀb = R⁻ᵀb with the T of invert_r(): v_j = T(0:j+1, j)ᵀ b, four columns per pass over b (b is
-// read to row pad4(q), where it must be finite: the entries past q meet T's zeros)
-void Solver::multiply_rinv_transposed(int q, double* b, double* v) const {
+// v = Tᵀb = R⁻ᵀb with the T of invert_r(): v_j = T(0:j+1, j)ᵀ b, four columns per pass over b (the
+// pass for columns j … j+3 runs to row j+3, through T's zeros below the diagonal)
+void Solver::multiply_rinv_transposed(int q, const double* b, double* v) const {
   const int np = np_;
-  for (int i = q; i < pad4(q); ++i) b[i] = 0.0;
   int j = 0;
   for (; j + 4 <= q; j += 4) {
     const double* T0 = T_.data() + static_cast<std::ptrdiff_t>(j) * np;
@@ -1042,7 +1041,8 @@ bool Solver::float_scan_rows(int n, int m, double& best_value, int& best_first) 
     int i = first;
     for (; i + 2 <= last; i += 2) block_max = max_pack(block_max, upper_bounds(i));
     if (i < last) block_max = max_pack(block_max, upper_bounds(last - 2));
-    best.take(block_max, first);
+    // (a block of one row is the pair that ends at it: the search starts one row earlier)
+    best.take(block_max, std::min(first, last - 2));
   }
   best_value = best.value;
   best_first = best.first;
@@ -1310,6 +1310,7 @@ const Result& Solver::solve_padded(const Problem& p, Changes changes) {
   if (!same_matrices) {
     factor_valid_ = false;
     float_rows_valid_ = false;
+    rinv_matrix_valid_ = false;
     double_scans_ = 0;
     // new matrices: H finite, and C in compute_row_scale's pass over it (the rest was validated)
     if (!all_finite(p.H.data(), p.H.size()) || !compute_row_scale(p) || !compute_thresholds(p)) return invalid();

@@ -130,7 +130,7 @@ class Solver {
   template <int NP> void readd_working_set(const Problem& p);  // warm start on new H, C
   template <int NP> void primal_dual_from_working_set(const Problem& p);  // x, u on W (EQP)
   template <int NP> void invert_r();  // T_ = R⁻¹ for the EQP of an unchanged W
-  void multiply_rinv_transposed(int q, double* b, double* v) const;  // v = R⁻ᵀb with T_
+  void multiply_rinv_transposed(int q, const double* b, double* v) const;  // v = R⁻ᵀb with T_
   bool compute_thresholds(const Problem& p);  // lo_, hi_, sides_; false for an invalid l, u, lb or ub
   // s = C x and the scan; 0 when none is violated. allow_float: the rows may be judged by Ĉ in float
   double most_violated(const Problem& p, Active& add, bool allow_float = true);
