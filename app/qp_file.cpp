@@ -228,24 +228,28 @@ void write_qp_json(std::ostream& out, const qp::Problem& p) {
     }
     return a;
   };
-  auto list = [](const VectorXd& v) {
+  // `open`: the infinity that null stands for in this list (-∞ for l and lb, +∞ for u and ub). The
+  // other one (a lower side at +∞, an upper at -∞: sides that admit no point, which a file may hold
+  // and the solver reports invalid) is written as ±1e20, which reads back as it
+  auto list = [](const VectorXd& v, double open) {
     json a = json::array();
     for (Eigen::Index i = 0; i < v.size(); ++i) {
       if (std::isfinite(v[i])) a.push_back(v[i]);
-      else a.push_back(nullptr);  // an infinite side
+      else if (v[i] == open) a.push_back(nullptr);
+      else a.push_back(v[i] > 0 ? kInfinityThreshold : -kInfinityThreshold);
     }
     return a;
   };
   json j;
   j["H"] = rows(p.H);
-  j["g"] = list(p.g);
+  j["g"] = list(p.g, qp::kInf);  // (g is finite in any problem read)
   if (p.m() > 0) {
     j["C"] = rows(p.C);
-    j["l"] = list(p.l);
-    j["u"] = list(p.u);
+    j["l"] = list(p.l, -qp::kInf);
+    j["u"] = list(p.u, qp::kInf);
   }
-  j["lb"] = list(p.lb);
-  j["ub"] = list(p.ub);
+  j["lb"] = list(p.lb, -qp::kInf);
+  j["ub"] = list(p.ub, qp::kInf);
   out << j.dump() << '\n';
 }
 

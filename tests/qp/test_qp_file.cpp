@@ -101,5 +101,27 @@ TEST(QpFile, WrittenProblemsReadBackBitForBit) {
   }
 }
 
+// Sides at the wrong infinity (l or lb at +∞, u or ub at -∞: no point satisfies them, and the solver
+// says `invalid`) are written so that they read back as they were, not as the open side that null
+// stands for (found by fuzz_qp_file; the input is in tests/fuzz/regressions/fuzz_qp_file)
+TEST(QpFile, SidesAtTheWrongInfinityReadBackAsThemselves) {
+  Problem p(2, 2);
+  p.H << 2.0, 0.0, 0.0, 2.0;
+  p.g << -2.0, -5.0;
+  p.C << 1.0, 1.0, 1.0, -1.0;
+  p.l << kInf, -kInf;
+  p.u << 2.0, -kInf;
+  p.lb << -kInf, kInf;
+  p.ub << -kInf, kInf;
+  std::ostringstream out;
+  app::write_qp_json(out, p);
+  const Problem q = app::parse_qp_json(out.str(), "written");
+  EXPECT_EQ(q.l, p.l) << out.str();
+  EXPECT_EQ(q.u, p.u) << out.str();
+  EXPECT_EQ(q.lb, p.lb) << out.str();
+  EXPECT_EQ(q.ub, p.ub) << out.str();
+  EXPECT_EQ(Solver().solve(q).status, Status::Invalid);
+}
+
 }  // namespace
 }  // namespace duet::qp::testing
