@@ -170,7 +170,8 @@ class Solver {
   int sides_stride_ = 0;  // m + n
   VectorXd free_;             // m + n: 1 outside the working set, 0 in it
   VectorXd scan_;             // m + n: the scaled excess of each constraint over its threshold
-  // the float scan's rows: Ĉ (pad4(m)×n, built with J), ‖ĉ_i‖₁, Ĉx and x in float
+  // the float scan's rows: Ĉ (pad4(m)×n, built for the C of J after two double scans of it), ‖ĉ_i‖₁,
+  // Ĉx and x in float
   Eigen::VectorXf float_rows_, float_s_, float_x_;
   VectorXd float_row_l1_;
   bool float_rows_valid_ = false;  // float_rows_ is Ĉ of the C that J was built with
