@@ -202,6 +202,10 @@ inline void store_pack(double* a, Pack v) { std::memcpy(a, &v, sizeof v); }
 inline Pack broadcast(double a) { return Pack{a, a}; }
 inline Pack max_pack(Pack a, Pack b) { return a > b ? a : b; }
 
+// The signed excess of v over the thresholds lo, hi: max(lo - v, v - hi), > 0 when v is outside
+inline Pack excess_over(Pack lo, Pack hi, Pack v) { return max_pack(lo - v, v - hi); }
+inline double excess_over(double lo, double hi, double v) { return std::max(lo - v, v - hi); }
+
 // The largest scaled excess seen so far and the first entry of the block of the scan it was found
 // in; a block takes over only when its largest is strictly larger, so the first of equal maxima is
 // kept (most_violated searches that block for it)
@@ -239,7 +243,7 @@ inline void scan_rows(const double* C, int m, int n, const double* x, const doub
     const int i = i0 + 2 * k;
     store_pack(s + i, acc[k]);
     const Pack v = acc[k] * load_pack(scale + i);
-    const Pack excess = max_pack(max_pack(load_pack(lo + i) - v, v - load_pack(hi + i)), broadcast(0.0));
+    const Pack excess = max_pack(excess_over(load_pack(lo + i), load_pack(hi + i), v), broadcast(0.0));
     const Pack e = excess * load_pack(free + i);
     store_pack(cand + i, e);
     block_max = max_pack(block_max, e);
@@ -247,18 +251,9 @@ inline void scan_rows(const double* C, int m, int n, const double* x, const doub
   best.take(block_max, i0);
 }
 
-// The rows of the scan in blocks of 2B rows; a last partial block is taken as the block that ends at
-// row m (its first rows computed twice, to the same bits). Needs m ≥ 2B.
-template <int B>
-inline void scan_row_blocks(const double* C, int m, int n, const double* x, const double* scale, const double* lo,
-                            const double* hi, const double* free, double* s, double* cand, ScanBest& best) {
-  int i = 0;
-  for (; i + 2 * B <= m; i += 2 * B) scan_rows<B>(C, m, n, x, scale, lo, hi, free, s, cand, i, best);
-  if (i < m) scan_rows<B>(C, m, n, x, scale, lo, hi, free, s, cand, m - 2 * B, best);
-}
-
 // f(i0) for the blocks of 2B rows that cover rows 0 … m - 1, the last one ending at row m (so
-// overlapping the one before when 2B does not divide m). Needs m ≥ 2B.
+// overlapping the one before when 2B does not divide m: its first rows computed twice, to the same
+// bits). Needs m ≥ 2B.
 template <int B, class F>
 inline void for_row_blocks(int m, F&& f) {
   int i = 0;
@@ -931,15 +926,15 @@ double Solver::most_violated(const Problem& p, Active& add, bool allow_float) {
   if (by_bound) {
     // (the rows' upper bounds are in cand, their block maxima in best)
   } else if (m >= 26) {
-    scan_row_blocks<13>(C, m, n, x, sc, lo, hi, fr, sv, cand, best);
+    for_row_blocks<13>(m, [&](int i0) { scan_rows<13>(C, m, n, x, sc, lo, hi, fr, sv, cand, i0, best); });
   } else if (m >= 8) {
-    scan_row_blocks<4>(C, m, n, x, sc, lo, hi, fr, sv, cand, best);
+    for_row_blocks<4>(m, [&](int i0) { scan_rows<4>(C, m, n, x, sc, lo, hi, fr, sv, cand, i0, best); });
   } else if (m >= 2) {
-    scan_row_blocks<1>(C, m, n, x, sc, lo, hi, fr, sv, cand, best);
+    for_row_blocks<1>(m, [&](int i0) { scan_rows<1>(C, m, n, x, sc, lo, hi, fr, sv, cand, i0, best); });
   } else if (m == 1) {
     sv[0] = dot(C, x, n);  // C is 1×n: its row is contiguous
     const double v = sv[0] * sc[0];
-    cand[0] = std::max(std::max(lo[0] - v, v - hi[0]), 0.0) * fr[0];
+    cand[0] = std::max(excess_over(lo[0], hi[0], v), 0.0) * fr[0];
     best.take(broadcast(cand[0]), 0);
   }
   // bounds: the same with s = x and no scale, in pairs (the last pair ends at n), as one block
@@ -947,7 +942,7 @@ double Solver::most_violated(const Problem& p, Active& add, bool allow_float) {
     const auto excess = [&](int j) {
       const int k = m + j;
       const Pack v = load_pack(x + j);
-      return max_pack(max_pack(load_pack(lo + k) - v, v - load_pack(hi + k)), broadcast(0.0)) * load_pack(fr + k);
+      return max_pack(excess_over(load_pack(lo + k), load_pack(hi + k), v), broadcast(0.0)) * load_pack(fr + k);
     };
     Pack block_max = broadcast(0.0);
     const auto pair = [&](int j) {
@@ -960,7 +955,7 @@ double Solver::most_violated(const Problem& p, Active& add, bool allow_float) {
       for (; j + 2 <= n; j += 2) pair(j);
       if (j < n) pair(n - 2);
     } else {
-      cand[m] = std::max(std::max(lo[m] - x[0], x[0] - hi[m]), 0.0) * fr[m];
+      cand[m] = std::max(excess_over(lo[m], hi[m], x[0]), 0.0) * fr[m];
       block_max = broadcast(cand[m]);
     }
     best.take(block_max, m);
@@ -978,7 +973,7 @@ double Solver::most_violated(const Problem& p, Active& add, bool allow_float) {
       if (tries == kFloatScanRetries) return most_violated(p, add, false);
       sv[k] = row_dot(p, k, x);
       const double v = sv[k] * sc[k];
-      excess = std::max(std::max(lo[k] - v, v - hi[k]), 0.0);
+      excess = std::max(excess_over(lo[k], hi[k], v), 0.0);
       if (excess > 0.0) break;
       cand[k] = 0.0;
       k = static_cast<int>(std::max_element(cand, cand + m + n) - cand);
@@ -1023,14 +1018,14 @@ bool Solver::float_scan_rows(int n, int m, double& best_value, int& best_first) 
   // bits; a single row alone), the largest of each 26 rows kept for the search
   const auto upper_bounds = [&](int i) {
     const Pack v = load_fpair_as_pack(vf + i);
-    const Pack e = max_pack(load_pack(lo + i) - v, v - load_pack(hi + i)) + (load_pack(a1 + i) * gx + tiny);
+    const Pack e = excess_over(load_pack(lo + i), load_pack(hi + i), v) + (load_pack(a1 + i) * gx + tiny);
     const Pack c = max_pack(e, zero) * load_pack(fr + i);
     store_pack(cand + i, c);
     return c;
   };
   if (m == 1) {
     const double v = vf[0];
-    cand[0] = std::max(std::max(lo[0] - v, v - hi[0]) + (a1[0] * gx[0] + tiny[0]), 0.0) * fr[0];
+    cand[0] = std::max(excess_over(lo[0], hi[0], v) + (a1[0] * gx[0] + tiny[0]), 0.0) * fr[0];
     best_value = cand[0];
     best_first = 0;
     return true;
@@ -1415,7 +1410,7 @@ const Result& Solver::solve_padded(const Problem& p, Changes changes) {
         for (int i = 0; i < np; ++i) z_[i] = hscale_ * w_[i] + a * Jq[i];
         const double zn = d2 * d2;
         // nᵀx: from the scan's s = C x on the first pass (x unchanged since), else recomputed
-        const double nx = first_pass ? (add.k < m ? add.sign * s_[add.k] : add.sign * x_[add.k - m])
+        const double nx = first_pass ? add.sign * (add.k < m ? s_[add.k] : x_[add.k - m])
                                      : normal_dot(p, add, x_.data());
         const double slack = nx - b_add;
         if (zn > 0.0) t2 = std::max(0.0, -slack / zn);
