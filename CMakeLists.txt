@@ -21,6 +21,19 @@ option(DUET_BUILD_TESTS "Build the GoogleTest suite and CTest tests" ON)
 option(DUET_BUILD_BENCHMARKS "Build the Google Benchmark binary" ON)
 option(DUET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DUET_FUZZ "Build the libFuzzer targets fuzz_* (clang; tests/fuzz.cmake, docs/reliability.md)" OFF)
+# the machine that builds duet is the one that runs it (a robot's control computer, this testbed):
+# -march=native gives the QP and the controller AVX2 and FMA where the CPU has them (docs/qp.md,
+# "Speed"). OFF for a binary that runs on any x86-64. A public compile option of duet::core, so that
+# everything built against duet sees the same Eigen alignment.
+option(DUET_NATIVE_ARCH "Compile for the building machine's CPU (-march=native)" ON)
+if(DUET_NATIVE_ARCH)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native DUET_COMPILER_HAS_MARCH_NATIVE)
+  if(NOT DUET_COMPILER_HAS_MARCH_NATIVE)
+    message(WARNING "duet: the compiler does not take -march=native; building for generic x86-64")
+    set(DUET_NATIVE_ARCH OFF)
+  endif()
+endif()
 
 include(GNUInstallDirs)
 

@@ -9,5 +9,8 @@ target_include_directories(duet_core PUBLIC
 target_link_libraries(duet_core PUBLIC Eigen3::Eigen PRIVATE ${urdfdom_LIBRARIES} $<BUILD_INTERFACE:duet_warnings>)
 target_include_directories(duet_core SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_compile_features(duet_core PUBLIC cxx_std_20)
+if(DUET_NATIVE_ARCH)
+  target_compile_options(duet_core PUBLIC -march=native)
+endif()
 install(TARGETS duet_core EXPORT duetTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

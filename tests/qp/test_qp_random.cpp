@@ -295,9 +295,14 @@ TEST(QpRandom, DirectWarmStartOnNewMatricesAgreesWithColdSolves) {
       const double ys = 1.0 + std::max(rc.y_rows.lpNorm<Eigen::Infinity>(), rc.y_bounds.lpNorm<Eigen::Infinity>());
       EXPECT_LT((rw.x - rc.x).lpNorm<Eigen::Infinity>(), 1e-9 * xs) << "sequence " << sq << " step " << step;
       EXPECT_NEAR(rw.objective, rc.objective, 1e-9 * (1.0 + std::abs(rc.objective)));
-      EXPECT_LT((rw.y_rows - rc.y_rows).lpNorm<Eigen::Infinity>(), 1e-8 * ys) << "sequence " << sq << " step " << step;
-      EXPECT_LT((rw.y_bounds - rc.y_bounds).lpNorm<Eigen::Infinity>(), 1e-8 * ys)
-          << "sequence " << sq << " step " << step;
+      // the multipliers are unique only for independent active normals: a duplicated row of C0,
+      // perturbed by dC, becomes a nearly parallel one, and how y splits between the two depends on
+      // the rounding (the KKT check below holds either way)
+      if (s.duplicates == 0) {
+        EXPECT_LT((rw.y_rows - rc.y_rows).lpNorm<Eigen::Infinity>(), 1e-8 * ys) << "sequence " << sq << " step " << step;
+        EXPECT_LT((rw.y_bounds - rc.y_bounds).lpNorm<Eigen::Infinity>(), 1e-8 * ys)
+            << "sequence " << sq << " step " << step;
+      }
       EXPECT_LT(kkt_residual(p, rw).worst(), 1e-9) << "sequence " << sq << " step " << step;
     }
   }
