@@ -42,9 +42,6 @@ constexpr double kDirectPivot = 1e-6;
 // [NUMERIC] the float scan (Solver::float_scan_rows) verifies in double at most this many rows whose
 // upper bound says "maybe violated" before it leaves the call to the double scan
 constexpr int kFloatScanRetries = 8;
-// the scans of one C in double before its Ĉ in float is built (a solve that ends sooner, as warm
-// starts on new matrices mostly do, does not pay for it)
-constexpr int kDoubleScansBeforeFloat = 2;
 
 // n rounded up to a multiple of 4: the leading dimension of J and R
 constexpr int pad4(int n) { return (n + 3) & ~3; }
@@ -914,10 +911,10 @@ double Solver::most_violated(const Problem& p, Active& add, bool allow_float) {
   double* cand = scan_.data();
   ScanBest best;
   const double* C = p.C.data();
-  // Ĉ in float is built for the C of J (not on the direct path) once it has been scanned a few
-  // times: its build costs about five double scans of the rows' savings
+  // Ĉ in float is built for the C of J (not on the direct path) once it has been scanned
+  // Settings::float_scan_after times in double: only long runs of scans of one C pay for its build
   allow_float = allow_float && settings.float_scan;
-  if (allow_float && !float_rows_valid_ && factor_valid_ && m > 0 && ++double_scans_ > kDoubleScansBeforeFloat) {
+  if (allow_float && !float_rows_valid_ && factor_valid_ && m > 0 && ++double_scans_ > settings.float_scan_after) {
     build_float_rows(p);
   }
   // rows in single precision, each judged by an upper bound of its excess, when Ĉ is built and x in

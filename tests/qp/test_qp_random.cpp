@@ -43,34 +43,40 @@ RandomSpec random_spec(std::mt19937_64& rng) {
 
 TEST(QpRandom, KktHoldsAndOptimumIsFoundOnTenThousandProblems) {
   std::mt19937_64 rng(20261213);
-  Solver solver;
+  // the default solver (its scans in double: a cold solve ends before Settings::float_scan_after)
+  // and one on the float scan from each C's first scan on
+  Solver solvers[2];
+  solvers[1].settings.float_scan_after = 0;
   const int count = scaled(10000);
   double worst_kkt = 0.0, worst_x = 0.0;
   int failures = 0;
-  for (int t = 0; t < count; ++t) {
+  for (int t = 0; t < count && failures <= 10; ++t) {
     const RandomSpec s = random_spec(rng);
     const Generated gen = random_qp(rng, s);
-    solver.reset();
-    const Result& r = solver.solve(gen.p);
-    ASSERT_EQ(r.status, Status::Optimal) << "problem " << t << " n=" << s.n << " m=" << gen.p.m();
-    const KktResidual k = kkt_residual(gen.p, r);
-    const double dx = (r.x - gen.x_star).lpNorm<Eigen::Infinity>() / (1.0 + gen.x_star.lpNorm<Eigen::Infinity>());
-    worst_kkt = std::max(worst_kkt, k.worst());
-    worst_x = std::max(worst_x, dx);
-    if (k.worst() > 1e-9) {
-      ++failures;
-      ADD_FAILURE() << "problem " << t << " n=" << s.n << " m=" << gen.p.m() << " stat=" << k.stationarity
-                    << " primal=" << k.primal << " dual=" << k.dual << " compl=" << k.complementarity;
-    }
-    // x* is the unique minimiser: the objective agrees to rounding, x to within the amplification
-    // of the 1e-9 feasibility tolerance by the active set's conditioning
     const double f_star = 0.5 * gen.x_star.dot(gen.p.H * gen.x_star) + gen.p.g.dot(gen.x_star);
-    EXPECT_NEAR(r.objective, f_star, 1e-9 * (1.0 + std::abs(f_star))) << "problem " << t;
-    EXPECT_LT(dx, 1e-5) << "problem " << t;
-    if (failures > 10) break;
+    for (Solver& solver : solvers) {
+      const char* scan = solver.settings.float_scan_after == 0 ? "float scan" : "default";
+      solver.reset();
+      const Result& r = solver.solve(gen.p);
+      ASSERT_EQ(r.status, Status::Optimal) << scan << " problem " << t << " n=" << s.n << " m=" << gen.p.m();
+      const KktResidual k = kkt_residual(gen.p, r);
+      const double dx = (r.x - gen.x_star).lpNorm<Eigen::Infinity>() / (1.0 + gen.x_star.lpNorm<Eigen::Infinity>());
+      worst_kkt = std::max(worst_kkt, k.worst());
+      worst_x = std::max(worst_x, dx);
+      if (k.worst() > 1e-9) {
+        ++failures;
+        ADD_FAILURE() << scan << " problem " << t << " n=" << s.n << " m=" << gen.p.m() << " stat=" << k.stationarity
+                      << " primal=" << k.primal << " dual=" << k.dual << " compl=" << k.complementarity;
+      }
+      // x* is the unique minimiser: the objective agrees to rounding, x to within the amplification
+      // of the 1e-9 feasibility tolerance by the active set's conditioning
+      EXPECT_NEAR(r.objective, f_star, 1e-9 * (1.0 + std::abs(f_star))) << scan << " problem " << t;
+      EXPECT_LT(dx, 1e-5) << scan << " problem " << t;
+    }
   }
   RecordProperty("worst_kkt", std::to_string(worst_kkt));
-  std::printf("worst scaled KKT residual %.3g, worst relative x error %.3g over %d problems\n", worst_kkt, worst_x, count);
+  std::printf("worst scaled KKT residual %.3g, worst relative x error %.3g over %d problems, both scans\n", worst_kkt,
+              worst_x, count);
 }
 
 TEST(QpRandom, InfeasibleProblemsAreReportedInfeasible) {
@@ -394,6 +400,7 @@ TEST(QpRandom, FloatScanAgreesWithTheDoubleScan) {
   std::mt19937_64 rng(31);
   std::normal_distribution<double> N01;
   Solver with_float, in_double;
+  with_float.settings.float_scan_after = 0;  // Ĉ from the first scan of each C on
   in_double.settings.float_scan = false;
   const int count = scaled(3000);
   int identical = 0, compared = 0;

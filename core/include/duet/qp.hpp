@@ -57,6 +57,10 @@ struct Settings {
   // scan in double. Either way every constraint added is violated, and every optimum declared
   // passes, by the double scan's test.
   bool float_scan = true;
+  // the scans of one C in double before its float copy is built (~0.5 µs for 50×19, paid back at
+  // ~30 ns a scan): a warm sequence on unchanged H and C builds it once, a cold solve (~16 scans of
+  // its C) does not
+  int float_scan_after = 32;
 };
 
 struct Result {
@@ -170,8 +174,8 @@ class Solver {
   int sides_stride_ = 0;  // m + n
   VectorXd free_;             // m + n: 1 outside the working set, 0 in it
   VectorXd scan_;             // m + n: the scaled excess of each constraint over its threshold
-  // the float scan's rows: Ĉ (pad4(m)×n, built for the C of J after two double scans of it), ‖ĉ_i‖₁,
-  // Ĉx and x in float
+  // the float scan's rows: Ĉ (pad4(m)×n, built for the C of J after Settings::float_scan_after
+  // double scans of it), ‖ĉ_i‖₁, Ĉx and x in float
   Eigen::VectorXf float_rows_, float_s_, float_x_;
   VectorXd float_row_l1_;
   bool float_rows_valid_ = false;  // float_rows_ is Ĉ of the C that J was built with
