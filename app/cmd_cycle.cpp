@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "build_info.hpp"
 #include "commands.hpp"
 #include "duet/ik/cycle_workload.hpp"
 #include "paths.hpp"
@@ -103,7 +104,8 @@ void run_cycle_bench(const CycleBenchOptions& o) {
                               {"held", held_cycles},
                               {"max_iterations", max_iterations},
                               {"goal_median_us", 20.0},
-                              {"goal_p99_us", 50.0}};
+                              {"goal_p99_us", 50.0},
+                              {"build_isa", build_isa()}};
     std::printf("%s\n", j.dump(2).c_str());
     return;
   }
@@ -113,8 +115,8 @@ void run_cycle_bench(const CycleBenchOptions& o) {
   std::printf("  QP solve(s)                        median %7.2f us   p99 %7.2f us\n", sol_med, sol_p99);
   std::printf("  reference: FK + 2 J + crba + nle   median %7.2f us   (ratio cycle/reference %.2f)\n", ref_med,
               ref_med > 0 ? cyc_med / ref_med : 0.0);
-  std::printf("  cycles with active rows %d, relaxed %d, held %d, max iterations %d\n", active_cycles, relaxed, held_cycles,
-              max_iterations);
+  std::printf("  cycles with active rows %d, relaxed %d, held %d, max iterations %d; built for %s\n", active_cycles,
+              relaxed, held_cycles, max_iterations, build_isa());
 }
 
 }  // namespace

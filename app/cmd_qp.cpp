@@ -10,6 +10,7 @@
 #include <Eigen/Cholesky>
 #include <nlohmann/json.hpp>
 
+#include "build_info.hpp"
 #include "commands.hpp"
 #include "qp_file.hpp"
 
@@ -158,6 +159,7 @@ void run_bench(bool as_json, std::uint64_t seed) {
     j["drift_direct_percent"] = 100.0 * direct_drift / kSteps;
     j["optimal"] = optimal;
     j["solves"] = total;
+    j["build_isa"] = build_isa();
     std::printf("%s\n", j.dump().c_str());
     return;
   }
@@ -172,7 +174,7 @@ void run_bench(bool as_json, std::uint64_t seed) {
   std::printf("  drift  %4d-step sequence median %7.2f us   p99 %7.2f us   (H and C drift too; changes %.1f%%, direct %.1f%%)\n",
               kSteps, drift.median, drift.p99, 100.0 * changes_drift / (kSteps - 1), 100.0 * direct_drift / kSteps);
   std::printf("  reference: Eigen LLT of H + one solve, median %.2f us\n", llt.median);
-  std::printf("  %d of %d solves optimal\n", optimal, total);
+  std::printf("  %d of %d solves optimal; built for %s\n", optimal, total, build_isa());
 }
 
 }  // namespace
