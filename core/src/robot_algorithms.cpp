@@ -87,7 +87,10 @@ void update_placements(const RobotModel& model, RobotData& data, const Eigen::Re
     if (b.prismatic) {
       a_W.noalias() = R * b.axis_J;
       p += a_W * qi;
-      data.S[i] << a_W, Vector3d::Zero();
+      // (fixed-size halves, not the comma initializer: its run-time-size blocks have an AVX packet path
+      // that GCC 12's -Warray-bounds reads as a 4-double load from a 3-vector)
+      data.S[i].head<3>() = a_W;
+      data.S[i].tail<3>().setZero();
       continue;
     }
     if (b.axis_k >= 0) {
@@ -104,7 +107,8 @@ void update_placements(const RobotModel& model, RobotData& data, const Eigen::Re
       R.noalias() = R_WJ * axis_rotation(b.axis_J, qi);
       a_W.noalias() = R_WJ * b.axis_J;
     }
-    data.S[i] << p.cross(a_W), a_W;
+    data.S[i].head<3>() = p.cross(a_W);
+    data.S[i].tail<3>() = a_W;
   }
   data.q_placed = q;
   data.placed = true;

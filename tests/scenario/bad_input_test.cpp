@@ -125,7 +125,7 @@ struct Outcome {
 // Runs `duet ARGS` in the corpus folder (so that the cases' relative paths resolve there).
 Outcome run_duet(const std::vector<std::string>& args, const fs::path& scratch) {
   std::string cmd = "cd " + quote(kCorpus.string()) + " && " + quote(DUET_BINARY);
-  for (const std::string& a : args) cmd += " " + quote(a);
+  for (const std::string& a : args) cmd.append(" ").append(quote(a));  // (not " " + …: GCC 12's -Wrestrict)
   cmd += " >" + quote((scratch / "stdout").string()) + " 2>" + quote((scratch / "stderr").string());
   const int status = std::system(cmd.c_str());
   Outcome o;
