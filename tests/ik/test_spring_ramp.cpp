@@ -1,10 +1,12 @@
 // The spring force ramp (spring_ramp.hpp, docs/controller.md "Spring ramp"): f of (23) follows
 // the min-jerk blend from its value at the change to the new one, checked against the blend
-// written out independently; value and rate continuous; T = 0 is the paper's step, bit for bit.
+// written out independently; value and rate continuous; a retarget mid-ramp continues from f, ḟ and
+// f̈, checked against the quintic of its boundary conditions; T = 0 is the paper's step, bit for bit.
 #define EIGEN_RUNTIME_NO_MALLOC  // every TU of test_ik agrees on Eigen's allocation check
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <Eigen/LU>
 #include <limits>
 
 #include "duet/error.hpp"
@@ -103,20 +105,59 @@ TEST(SpringRamp, ZeroDurationIsTheStep) {
   EXPECT_EQ(ramp.value(), kTo);
 }
 
-TEST(SpringRamp, RetargetDuringARampStartsFromTheCurrentValue) {
+// The quintic in s = τ/T with p(0) = f_0, p'(0) = v_0, p''(0) = a_0, p(1) = f_1, p'(1) = p''(1) = 0,
+// its own way: the coefficients from the 6×6 system of the boundary conditions
+struct Quintic {
+  Eigen::Matrix<double, 6, 6> c;  // c(i, axis): the coefficient of sⁱ
+  Quintic(const Vector6d& f0, const Vector6d& v0, const Vector6d& a0, const Vector6d& f1) {
+    Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+    A(0, 0) = 1.0;  // p(0)
+    A(1, 1) = 1.0;  // p'(0)
+    A(2, 2) = 2.0;  // p''(0)
+    for (int i = 0; i < 6; ++i) {
+      A(3, i) = 1.0;  // p(1)
+      A(4, i) = i;  // p'(1)
+      A(5, i) = i * (i - 1.0);  // p''(1)
+    }
+    Eigen::Matrix<double, 6, 6> B;
+    B << f0.transpose(), v0.transpose(), a0.transpose(), f1.transpose(), Vector6d::Zero().transpose(),
+        Vector6d::Zero().transpose();
+    c = A.partialPivLu().solve(B);
+  }
+  Vector6d value(double s) const {
+    Vector6d p = Vector6d::Zero();
+    for (int i = 0; i < 6; ++i) p += c.row(i).transpose() * std::pow(s, i);
+    return p;
+  }
+};
+
+TEST(SpringRamp, RetargetDuringARampKeepsValueRateAndAccelerationContinuous) {
   const double T = 0.4, dt = 1e-3;
   SpringRamp ramp;
   ramp.set_duration(T);
   ramp.reset(kFrom);
   ramp.retarget(kTo);
   for (int k = 0; k < 100; ++k) ramp.advance(dt);
-  const Vector6d now = ramp.value();
+  const Vector6d now = ramp.value(), rate = ramp.rate(), accel = ramp.accel();
+  ASSERT_GT(rate.cwiseAbs().maxCoeff(), 1.0);  // mid-ramp: moving
   ramp.retarget(kTo);  // the same target: nothing restarts
   EXPECT_EQ(ramp.value(), now);
-  ramp.retarget(kFrom);  // back: from where f is, over a whole T
-  EXPECT_EQ(ramp.value(), now);
-  for (int k = 0; k < 200; ++k) ramp.advance(dt);
-  EXPECT_LT((ramp.value() - (now + (kFrom - now) * blend(0.5))).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(ramp.rate(), rate);
+  ramp.retarget(kFrom);  // back: from where f is, as fast as it moves, over a whole T
+  EXPECT_LT((ramp.value() - now).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((ramp.rate() - rate).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((ramp.accel() - accel).cwiseAbs().maxCoeff(), 1e-9);
+  const Quintic q(now, rate * T, accel * T * T, kFrom);
+  double worst = 0.0;
+  for (int k = 1; k <= 400; ++k) {
+    ramp.advance(dt);
+    worst = std::max(worst, (ramp.value() - q.value(std::min(k * dt / T, 1.0))).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-11);
+  ramp.advance(dt);
+  EXPECT_FALSE(ramp.ramping());
+  EXPECT_EQ(ramp.value(), kFrom);
+  EXPECT_EQ(ramp.rate().cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST(SpringRamp, DurationIsChecked) {
