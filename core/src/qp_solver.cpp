@@ -914,8 +914,12 @@ double Solver::most_violated(const Problem& p, Active& add, bool allow_float) {
   // Ĉ in float is built for the C of J (not on the direct path) once it has been scanned
   // Settings::float_scan_after times in double: only long runs of scans of one C pay for its build
   allow_float = allow_float && settings.float_scan;
-  if (allow_float && !float_rows_valid_ && factor_valid_ && m > 0 && ++double_scans_ > settings.float_scan_after) {
-    build_float_rows(p);
+  if (allow_float && !float_rows_valid_ && factor_valid_ && m > 0) {
+    if (double_scans_ >= settings.float_scan_after) {
+      build_float_rows(p);
+    } else {
+      ++double_scans_;  // (counted up to the setting only: no overflow on a long run of one C)
+    }
   }
   // rows in single precision, each judged by an upper bound of its excess, when Ĉ is built and x in
   // range (see float_scan_rows)
