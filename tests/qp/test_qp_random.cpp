@@ -43,8 +43,8 @@ RandomSpec random_spec(std::mt19937_64& rng) {
 
 TEST(QpRandom, KktHoldsAndOptimumIsFoundOnTenThousandProblems) {
   std::mt19937_64 rng(20261213);
-  // the default solver (its scans in double: a cold solve ends before Settings::float_scan_after)
-  // and one on the float scan from each C's first scan on
+  // the default solver (scanning in double: most cold solves end within Settings::float_scan_after
+  // scans) and one on the float scan from each C's first scan on
   Solver solvers[2];
   solvers[1].settings.float_scan_after = 0;
   const int count = scaled(10000);
