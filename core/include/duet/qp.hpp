@@ -179,7 +179,7 @@ class Solver {
   Eigen::VectorXf float_rows_, float_s_, float_x_;
   VectorXd float_row_l1_;
   bool float_rows_valid_ = false;  // float_rows_ is Ĉ of the C that J was built with
-  int double_scans_ = 0;           // scans of this C in double so far
+  int double_scans_ = 0;           // scans of this C in double so far, up to Settings::float_scan_after
   std::vector<Active> W_;            // the working set, capacity n
   std::vector<Active> W_old_;        // scratch for readd_working_set
   // solve_working_set_directly: G = [H_FF N_F; N_Fᵀ 0] with its border row, overwritten by L of
