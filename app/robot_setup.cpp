@@ -5,9 +5,12 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "duet/error.hpp"
 #include "paths.hpp"
+#include "yaml_reader.hpp"
 
 namespace duet::app {
 
@@ -27,14 +30,23 @@ std::map<std::string, double> read_home_pose(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path, "", "no such file (home pose)");
   if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "not a file (home pose: a YAML map of joint name -> value)");
   YAML::Node root;
+  std::string text;
   try {
-    root = YAML::LoadFile(path);
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    if (!in) throw InputError(path, "", "cannot read the file (home pose)");
+    text = s.str();
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1), "",
                      "bad YAML: " + e.msg);
   } catch (const YAML::Exception& e) {
     throw InputError(path, "", std::string("cannot read the home pose: ") + e.what());
   }
+  if (const auto open = find_unclosed_quote(root, text))
+    throw InputError(path + ":" + std::to_string(open->mark.line + 1) + ":" + std::to_string(open->mark.column + 1),
+                     open->path, "bad YAML: the quote opened here is not closed before the end of the file");
   if (!root.IsMap()) throw InputError(path, "", "expected a map of joint name -> value");
   std::map<std::string, double> home;
   for (const auto& kv : root) {

@@ -38,7 +38,57 @@ bool is_index(const std::string& s, std::size_t size) {
   return std::stoul(s) < size;
 }
 
+// The offset of the quote that closes the one at text[open] (in "…" a backslash escapes the next
+// character, in '…' a doubled quote is one quote), npos when the text ends first
+std::size_t closing_quote(const std::string& text, std::size_t open) {
+  const char q = text[open];
+  for (std::size_t i = open + 1; i < text.size(); ++i) {
+    if (q == '"' && text[i] == '\\') {
+      ++i;
+    } else if (text[i] == q) {
+      if (q == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+        ++i;
+      } else {
+        return i;
+      }
+    }
+  }
+  return std::string::npos;
+}
+
 }  // namespace
+
+std::optional<UnclosedQuote> find_unclosed_quote(const YAML::Node& root, const std::string& text) {
+  // yaml-cpp's marks are byte offsets after a UTF-8 byte-order mark
+  const std::size_t bom = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
+  std::optional<UnclosedQuote> found;
+  const auto scalar = [&](const YAML::Node& n, const std::string& path) {
+    const YAML::Mark m = n.Mark();
+    if (m.is_null() || m.pos < 0) return;
+    const std::size_t at = bom + static_cast<std::size_t>(m.pos);
+    // (a block scalar's mark is at its | or >: not a quote)
+    if (at >= text.size() || (text[at] != '"' && text[at] != '\'')) return;
+    if (closing_quote(text, at) == std::string::npos) found = UnclosedQuote{m, path};
+  };
+  const auto walk = [&](const auto& self, const YAML::Node& n, const std::string& path) -> void {
+    if (found) return;
+    if (n.IsScalar()) {
+      scalar(n, path);
+    } else if (n.IsMap()) {
+      for (const auto& kv : n) {
+        const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+        const std::string child = path.empty() ? key : path + "." + key;
+        scalar(kv.first, child);
+        self(self, kv.second, child);
+      }
+    } else if (n.IsSequence()) {
+      std::size_t i = 0;
+      for (const auto& x : n) self(self, x, path + (path.empty() ? "" : ".") + std::to_string(i++));
+    }
+  };
+  walk(walk, root, "");
+  return found;
+}
 
 YamlReader YamlReader::from_file(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path, "", "no such file");
@@ -59,6 +109,9 @@ YamlReader YamlReader::from_string(const std::string& text, const std::string& n
     throw InputError(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1), "",
                      "bad YAML: " + e.msg);
   }
+  if (const auto open = find_unclosed_quote(r.root_, text))
+    throw InputError(name + ":" + std::to_string(open->mark.line + 1) + ":" + std::to_string(open->mark.column + 1),
+                     open->path, "bad YAML: the quote opened here is not closed before the end of the file");
   if (!r.root_.IsDefined() || r.root_.IsNull())
     throw InputError(name, "", "the file is empty (a scenario file is a YAML map of keys)");
   if (!r.root_.IsMap()) {
@@ -82,6 +135,7 @@ void YamlReader::apply_override(const std::string& assignment) {
   } catch (const YAML::ParserException& e) {
     throw InputError(where, key, "VALUE is not valid YAML: " + e.msg);
   }
+  if (find_unclosed_quote(value, text)) throw InputError(where, key, "VALUE opens a quote that it does not close");
   if (text.empty() || value.IsNull()) throw InputError(where, key, "missing VALUE");
   const std::vector<std::string> parts = split_path(key);
   for (const std::string& p : parts)

@@ -19,6 +19,16 @@
 
 namespace duet::app {
 
+// yaml-cpp 0.7 takes a quoted scalar left open at the end of the text as closed there (`name: "abc`
+// and a newline reads as "abc "). The first quoted scalar (key or value) of `root` whose closing quote
+// is not in `text`, the text it was parsed from: its mark and its dotted key path; nullopt when all
+// are closed.
+struct UnclosedQuote {
+  YAML::Mark mark;
+  std::string path;
+};
+std::optional<UnclosedQuote> find_unclosed_quote(const YAML::Node& root, const std::string& text);
+
 class YamlReader {
  public:
   // Parses `path`; throws InputError (with file:line:column) on bad YAML or a missing file.

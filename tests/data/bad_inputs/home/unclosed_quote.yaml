@@ -1,0 +1,2 @@
+wheel_left: 0
+wheel_right: '0

@@ -1,0 +1,3 @@
+name: unclosed_quote
+duration: 5
+description: "a description whose closing quote was forgotten

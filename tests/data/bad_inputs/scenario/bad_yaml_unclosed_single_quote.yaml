@@ -1,0 +1,3 @@
+name: unclosed_single_quote
+ik:
+  mode: 'task
