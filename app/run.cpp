@@ -256,6 +256,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   std::int64_t outside_ref = 0, outside_plant = 0, relaxed = 0, held = 0, cycles = 0;
   double sq_track = 0.0, max_q_violation_ref = 0.0, max_q_violation_plant = 0.0;
   std::int64_t saturated_cycles = 0;  // the stabilizer's torque hit the T-N curve
+  std::vector<std::int64_t> saturated_by_joint(static_cast<std::size_t>(robot.model.nv()), 0);  // ... on joint i
   int max_iterations = 0;
   LogHistogram solve_us, cycle_us, object_force;
   double object_force_min = std::numeric_limits<double>::infinity(), object_force_max = 0.0;
@@ -406,7 +407,11 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
 
       // stabilizer, Fig. 3(c), on the reading; a weaker actuator delivers less; other joints hold
       stabilizer.compute(ik.q_ref(), ik.qd_ref(), ik.qdd_ref(), q, qd, tau);
-      saturated_cycles += stabilizer.saturated();
+      if (stabilizer.saturated()) {
+        ++saturated_cycles;
+        for (std::size_t i = 0; i < saturated_by_joint.size(); ++i)
+          saturated_by_joint[i] += stabilizer.saturated(static_cast<Eigen::Index>(i));
+      }
       if (actuators.apply(qd_true, tau)) fault |= kFaultWeakClamp;
       weak_clamped_cycles += (fault & kFaultWeakClamp) != 0;
       if (!tau.allFinite()) {  // the stabilizer maps NaN to 0: this is a bug, not a fault
@@ -573,6 +578,11 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   sm["joint_limits"]["max_violation_reference"] = std::max(0.0, max_q_violation_ref);
   sm["joint_limits"]["max_violation_plant"] = std::max(0.0, max_q_violation_plant);
   sm["stabilizer"]["saturated_cycles"] = saturated_cycles;
+  // which joints, for the cycles above (a joint that never saturated is left out)
+  json by_joint = json::object();
+  for (std::size_t i = 0; i < saturated_by_joint.size(); ++i)
+    if (saturated_by_joint[i] > 0) by_joint[robot.model.joint_names()[i]] = saturated_by_joint[i];
+  sm["stabilizer"]["saturated_cycles_by_joint"] = by_joint;
   if (faults.any()) {
     json& fj = sm["faults"];
     fj["latency_cycles"] = faults.latency;

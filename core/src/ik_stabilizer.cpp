@@ -20,6 +20,7 @@ InverseDynamicsStabilizer::InverseDynamicsStabilizer(const RobotModel& model, co
   a_.setZero(n);
   tau_low_.setZero(n);
   tau_high_.setZero(n);
+  saturated_joint_.setZero(n);
 }
 
 void InverseDynamicsStabilizer::set_gains(const StabilizerGains& gains) {
@@ -40,6 +41,7 @@ void InverseDynamicsStabilizer::compute(const Eigen::Ref<const VectorXd>& q_ref,
   for (Eigen::Index i = 0; i < tau.size(); ++i) {
     const double t = std::isfinite(data_.tau[i]) ? data_.tau[i] : 0.0;
     tau[i] = std::clamp(t, tau_low_[i], tau_high_[i]);
+    saturated_joint_[i] = tau[i] != t;
     saturated_ = saturated_ || tau[i] != t;
   }
 }

@@ -8,6 +8,7 @@
 #include <limits>
 #include <numbers>
 
+#include "duet/actuator.hpp"
 #include "duet/error.hpp"
 #include "duet/ik/bimanual_ik.hpp"
 #include "duet/ik/stabilizer.hpp"
@@ -74,6 +75,35 @@ TEST(Cycle, CycleDoesNotAllocate) {
       EXPECT_EQ(g_allocations.load(), 0);
     }
   }
+}
+
+// saturated(i) names exactly the joints whose torque was clamped to their T-N limits at the measured
+// q̇ (the summary's stabilizer.saturated_cycles_by_joint counts them)
+TEST(Stabilizer, SaturatedJointsAreThoseClampedToTheirCurve) {
+  const RobotModel& m = duet_model();
+  InverseDynamicsStabilizer stabilizer(m, StabilizerGains::uniform(m.nv(), 100.0));
+  const VectorXd q = test::home_q(), zero = VectorXd::Zero(m.nv());
+  VectorXd qd = zero, q_ref = q, tau(m.nv()), low(m.nv()), high(m.nv());
+  stabilizer.compute(q_ref, zero, zero, q, qd, tau);  // holding the home pose: gravity only
+  EXPECT_FALSE(stabilizer.saturated());
+  for (int i = 0; i < m.nv(); ++i) EXPECT_FALSE(stabilizer.saturated(i)) << i;
+  // 1 rad of error on the torso yaw and the right elbow (ω = 100: 1e4 rad/s² asked), moving at
+  // 1 rad/s on the left wrist
+  q_ref[0] += 1.0;
+  q_ref[7] -= 1.0;
+  qd[17] = 1.0;
+  stabilizer.compute(q_ref, zero, zero, q, qd, tau);
+  torque_limits(m.tau_max(), m.qd_max(), VectorXd::Constant(m.nv(), 0.5), qd, low, high);
+  int clamped = 0;
+  for (int i = 0; i < m.nv(); ++i) {
+    const bool at_limit = tau[i] == low[i] || tau[i] == high[i];
+    EXPECT_EQ(stabilizer.saturated(i), at_limit) << i;
+    clamped += at_limit;
+  }
+  EXPECT_TRUE(stabilizer.saturated(0));
+  EXPECT_TRUE(stabilizer.saturated(7));
+  EXPECT_TRUE(stabilizer.saturated());
+  EXPECT_LT(clamped, m.nv());  // not every joint
 }
 
 TEST(Cycle, RunTimeSwitchesKeepReferenceContinuous) {

@@ -37,12 +37,15 @@ class InverseDynamicsStabilizer final : public Stabilizer {
   void set_gains(const StabilizerGains& gains);
   const StabilizerGains& gains() const { return gains_; }
   bool saturated() const { return saturated_; }  // the last compute() hit the T-N curve
+  // joint i's torque was clamped to the T-N curve in the last compute()
+  bool saturated(Eigen::Index i) const { return saturated_joint_[i] != 0; }
 
  private:
   const RobotModel& model_;
   RobotData data_;
   StabilizerGains gains_;
   VectorXd c_, a_, tau_low_, tau_high_;
+  Eigen::Matrix<unsigned char, Eigen::Dynamic, 1> saturated_joint_;
   bool saturated_ = false;
 };
 
