@@ -39,24 +39,20 @@ std::map<std::string, double> read_home_pose(const std::string& path) {
     text = s.str();
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1), "",
-                     "bad YAML: " + e.msg);
+    throw InputError(at_mark(path, e.mark), "", "bad YAML: " + e.msg);
   } catch (const YAML::Exception& e) {
     throw InputError(path, "", std::string("cannot read the home pose: ") + e.what());
   }
-  if (const auto open = find_unclosed_quote(root, text))
-    throw InputError(path + ":" + std::to_string(open->mark.line + 1) + ":" + std::to_string(open->mark.column + 1),
-                     open->path, "bad YAML: the quote opened here is not closed before the end of the file");
+  check_quotes_closed(root, text, path);
   if (!root.IsMap()) throw InputError(path, "", "expected a map of joint name -> value");
   std::map<std::string, double> home;
   for (const auto& kv : root) {
     const YAML::Mark km = kv.first.Mark();
     if (!kv.first.IsScalar())
-      throw InputError(path + ":" + std::to_string(km.line + 1) + ":" + std::to_string(km.column + 1), "",
-                       "a key must be a joint name, not a list or a map");
+      throw InputError(at_mark(path, km), "", "a key must be a joint name, not a list or a map");
     const std::string key = kv.first.Scalar();
     const YAML::Mark m = kv.second.Mark();
-    const std::string where = path + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+    const std::string where = at_mark(path, m);
     double x = 0;
     const std::string text = kv.second.IsScalar() ? kv.second.Scalar() : "";
     const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), x);

@@ -90,6 +90,17 @@ std::optional<UnclosedQuote> find_unclosed_quote(const YAML::Node& root, const s
   return found;
 }
 
+void check_quotes_closed(const YAML::Node& root, const std::string& text, const std::string& file) {
+  if (const auto open = find_unclosed_quote(root, text))
+    throw InputError(at_mark(file, open->mark), open->path,
+                     "bad YAML: the quote opened here is not closed before the end of the file");
+}
+
+std::string at_mark(const std::string& file, const YAML::Mark& m) {
+  if (m.is_null()) return file;
+  return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
 YamlReader YamlReader::from_file(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path, "", "no such file");
   if (std::filesystem::is_directory(path)) throw InputError(path, "", "is a folder, not a scenario file");
@@ -106,17 +117,14 @@ YamlReader YamlReader::from_string(const std::string& text, const std::string& n
   try {
     r.root_ = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw InputError(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1), "",
-                     "bad YAML: " + e.msg);
+    throw InputError(at_mark(name, e.mark), "", "bad YAML: " + e.msg);
   }
-  if (const auto open = find_unclosed_quote(r.root_, text))
-    throw InputError(name + ":" + std::to_string(open->mark.line + 1) + ":" + std::to_string(open->mark.column + 1),
-                     open->path, "bad YAML: the quote opened here is not closed before the end of the file");
+  check_quotes_closed(r.root_, text, name);
   if (!r.root_.IsDefined() || r.root_.IsNull())
     throw InputError(name, "", "the file is empty (a scenario file is a YAML map of keys)");
   if (!r.root_.IsMap()) {
     const YAML::Mark m = r.root_.Mark();
-    const std::string at = m.is_null() ? name : name + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+    const std::string at = at_mark(name, m);
     throw InputError(at, "", std::string("a scenario file must be a YAML map of keys, this one is a ") +
                                  (r.root_.IsSequence() ? "list" : "single value"));
   }
@@ -179,9 +187,7 @@ std::string YamlReader::where(const YAML::Node& node, const std::string& path) c
     if (dot == std::string::npos) break;
     p.resize(dot);
   }
-  const YAML::Mark m = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
-  if (m.is_null()) return file_;
-  return file_ + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+  return at_mark(file_, node.IsDefined() ? node.Mark() : YAML::Mark::null_mark());
 }
 
 void YamlReader::fail(const YAML::Node& node, const std::string& path, const std::string& what) const {

@@ -28,6 +28,12 @@ struct UnclosedQuote {
   std::string path;
 };
 std::optional<UnclosedQuote> find_unclosed_quote(const YAML::Node& root, const std::string& text);
+// Throws InputError (bad YAML, at the quote's file:line:column and key) for such a scalar of `root`,
+// parsed from `text`, the contents of `file`
+void check_quotes_closed(const YAML::Node& root, const std::string& text, const std::string& file);
+
+// "file:line:column" of a yaml-cpp mark (lines and columns counted from 1); "file" for a null mark
+std::string at_mark(const std::string& file, const YAML::Mark& m);
 
 class YamlReader {
  public:
