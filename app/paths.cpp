@@ -1,6 +1,10 @@
 #include "paths.hpp"
 
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "duet/error.hpp"
 
 namespace duet::app {
 
@@ -10,6 +14,15 @@ std::filesystem::path data_path(const std::string& relative) {
   if (const char* env = std::getenv("DUET_DATA_DIR"); env && *env) return fs::path(env) / relative;
   if (fs::path src = fs::path(DUET_SOURCE_DIR) / relative; fs::exists(src)) return src;
   return fs::path(DUET_INSTALL_DATADIR) / relative;
+}
+
+std::string read_text(const std::filesystem::path& path, const char* failure) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), "", failure);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw InputError(path.string(), "", failure);
+  return text.str();
 }
 
 }  // namespace duet::app

@@ -11,4 +11,8 @@ namespace duet::app {
 // exists as given (absolute, or relative to the working directory) is returned unchanged.
 std::filesystem::path data_path(const std::string& relative);
 
+// The whole contents of the file at `path`, bytes as they are; InputError(path, "", failure) when it
+// cannot be opened or read
+std::string read_text(const std::filesystem::path& path, const char* failure = "cannot read the file");
+
 }  // namespace duet::app

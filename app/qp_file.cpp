@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "duet/error.hpp"
+#include "paths.hpp"
 
 namespace duet::app {
 namespace {
@@ -171,11 +172,7 @@ qp::Problem parse_qp_json(const std::string& text, const std::string& where) {
 }
 
 std::vector<QpFileProblem> read_qp_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), "", "cannot open the file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  const std::string text = read_text(path, "cannot open the file");
   std::vector<QpFileProblem> out;
   const std::string ext = path.extension().string();
   if (ext == ".jsonl" || ext == ".ndjson") {

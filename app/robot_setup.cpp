@@ -5,8 +5,6 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "duet/error.hpp"
 #include "paths.hpp"
@@ -29,14 +27,9 @@ const std::vector<std::string>& qp_joint_names() {
 std::map<std::string, double> read_home_pose(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path, "", "no such file (home pose)");
   if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "not a file (home pose: a YAML map of joint name -> value)");
+  const std::string text = read_text(path, "cannot read the file (home pose)");
   YAML::Node root;
-  std::string text;
   try {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    if (!in) throw InputError(path, "", "cannot read the file (home pose)");
-    text = s.str();
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(at_mark(path, e.mark), "", "bad YAML: " + e.msg);

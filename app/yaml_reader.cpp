@@ -3,9 +3,10 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
+
+#include "paths.hpp"
 
 namespace duet::app {
 namespace {
@@ -104,11 +105,7 @@ std::string at_mark(const std::string& file, const YAML::Mark& m) {
 YamlReader YamlReader::from_file(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path, "", "no such file");
   if (std::filesystem::is_directory(path)) throw InputError(path, "", "is a folder, not a scenario file");
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in) throw InputError(path, "", "cannot read the file");
-  return from_string(text.str(), path);
+  return from_string(read_text(path), path);
 }
 
 YamlReader YamlReader::from_string(const std::string& text, const std::string& name) {
