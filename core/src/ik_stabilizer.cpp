@@ -20,7 +20,7 @@ InverseDynamicsStabilizer::InverseDynamicsStabilizer(const RobotModel& model, co
   a_.setZero(n);
   tau_low_.setZero(n);
   tau_high_.setZero(n);
-  saturated_joint_.setZero(n);
+  saturated_joint_.setConstant(n, false);
 }
 
 void InverseDynamicsStabilizer::set_gains(const StabilizerGains& gains) {
@@ -37,12 +37,10 @@ void InverseDynamicsStabilizer::compute(const Eigen::Ref<const VectorXd>& q_ref,
   rnea(model_, data_, q, qd, a_);
   // saturation by the T-N curve at the measured q̇; a NaN command becomes 0 (never sent on)
   torque_limits(model_.tau_max(), model_.qd_max(), c_, qd, tau_low_, tau_high_);
-  saturated_ = false;
   for (Eigen::Index i = 0; i < tau.size(); ++i) {
     const double t = std::isfinite(data_.tau[i]) ? data_.tau[i] : 0.0;
     tau[i] = std::clamp(t, tau_low_[i], tau_high_[i]);
     saturated_joint_[i] = tau[i] != t;
-    saturated_ = saturated_ || tau[i] != t;
   }
 }
 

@@ -36,17 +36,16 @@ class InverseDynamicsStabilizer final : public Stabilizer {
                const Eigen::Ref<const VectorXd>& qd, Eigen::Ref<VectorXd> tau) override;
   void set_gains(const StabilizerGains& gains);
   const StabilizerGains& gains() const { return gains_; }
-  bool saturated() const { return saturated_; }  // the last compute() hit the T-N curve
-  // joint i's torque was clamped to the T-N curve in the last compute()
-  bool saturated(Eigen::Index i) const { return saturated_joint_[i] != 0; }
+  // joint i's torque was clamped to the T-N curve in the last compute(); some joint's was
+  bool saturated(Eigen::Index i) const { return saturated_joint_[i]; }
+  bool saturated() const { return saturated_joint_.any(); }
 
  private:
   const RobotModel& model_;
   RobotData data_;
   StabilizerGains gains_;
   VectorXd c_, a_, tau_low_, tau_high_;
-  Eigen::Matrix<unsigned char, Eigen::Dynamic, 1> saturated_joint_;
-  bool saturated_ = false;
+  Eigen::Array<bool, Eigen::Dynamic, 1> saturated_joint_;
 };
 
 }  // namespace duet::ik
