@@ -13,8 +13,8 @@
 // within a solve. J and R live in an np×np block (np = n rounded up to 4, zero padding) and the solve
 // is instantiated per np up to 32, so the loops over J's columns have compile-time trip counts; the
 // kernels are plain loops on raw columns with no dynamic-size temporaries, and the products with J
-// and C keep their partial sums in SSE2 registers (two-double vector-extension packs) across all
-// columns.
+// and C keep their partial sums in vector registers (vector-extension packs, as wide as the build
+// has: eight doubles with AVX-512) across all columns.
 //
 // A warm start on a new H or C first tries the previous W as it is (solve_working_set_directly):
 // its own KKT system, factorised once, without J; only when that answer fails the KKT checks does
@@ -24,6 +24,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 #include "duet/qp.hpp"
 
@@ -218,64 +219,144 @@ struct ScanBest {
   }
 };
 
-// The scan's rows i0 … i0 + 2B - 1 in one pass: s = C x with 2B accumulators in B registers over
-// all n columns (C column-major, leading dimension m), then the scaled excess of each row over its
-// thresholds, max(lo - s/‖c‖, s/‖c‖ - hi, 0)·free, into cand, and the block's largest into `best`.
-template <int B>
+// Packs of W doubles for the kernels over C's rows (vector extensions): the widest the build has,
+// kWide = 8 with AVX-512, 4 with AVX, else 2 (SSE2). Rows go in packs of W, pack j at row
+// o_j = min(jW, m − W): the last pack ends at row m and overlaps the one before when W does not
+// divide m, its first rows computed twice to the same bits. Each row keeps one lane across all
+// columns, so the sums (and every result) are the same whatever W.
+template <int W>
+struct VecOf;
+template <>
+struct VecOf<2> {
+  using type = Pack;
+};
+template <>
+struct VecOf<4> {
+  using type = double __attribute__((vector_size(32)));
+};
+template <>
+struct VecOf<8> {
+  using type = double __attribute__((vector_size(64)));
+};
+template <int W>
+using Vec = typename VecOf<W>::type;
+#if defined(__AVX512F__)
+constexpr int kWide = 8;
+#elif defined(__AVX__)
+constexpr int kWide = 4;
+#else
+constexpr int kWide = 2;
+#endif
+// packs held in registers across the columns by one pass: 13 (26 accumulators would not fit 16
+// SSE or AVX registers beside the broadcast x_c and the loads)
+constexpr int kPacksPerPass = 13;
+
+template <int W>
+inline Vec<W> load_vec(const double* a) {
+  Vec<W> v;
+  std::memcpy(&v, a, sizeof v);
+  return v;
+}
+template <int W>
+inline void store_vec(double* a, Vec<W> v) {
+  std::memcpy(a, &v, sizeof v);
+}
+template <int W>
+inline Vec<W> splat(double a) {
+  return Vec<W>{} + a;
+}
+template <class V>
+inline V max_vec(V a, V b) {
+  return a > b ? a : b;
+}
+
+// f(std::integral_constant<int, K>{}, j0) for groups of K ≤ kPacksPerPass consecutive packs
+// j0 … j0 + K − 1 that cover the `packs` packs (K a compile-time trip count for every group)
+template <int Max, class F>
+inline void with_count(int k, F&& f) {
+  if constexpr (Max >= 1) {
+    if (k == Max) {
+      f(std::integral_constant<int, Max>{});
+    } else {
+      with_count<Max - 1>(k, f);
+    }
+  }
+}
+template <class F>
+inline void for_pack_groups(int packs, F&& f) {
+  int j = 0;
+  for (; j + kPacksPerPass <= packs; j += kPacksPerPass) f(std::integral_constant<int, kPacksPerPass>{}, j);
+  if (j < packs) with_count<kPacksPerPass - 1>(packs - j, [&](auto count) { f(count, j); });
+}
+
+// f(std::integral_constant<int, W>{}) with the widest W ≤ kWide for which m ≥ W (m ≥ 2)
+template <class F>
+inline void with_row_width(int m, F&& f) {
+  if constexpr (kWide >= 8) {
+    if (m >= 8) return f(std::integral_constant<int, 8>{});
+  }
+  if constexpr (kWide >= 4) {
+    if (m >= 4) return f(std::integral_constant<int, 4>{});
+  }
+  f(std::integral_constant<int, 2>{});
+}
+
+// The scan's packs j0 … j0 + K − 1 in one pass: s = C x with K accumulators over all n columns (C
+// column-major, leading dimension m), then the scaled excess of each row over its thresholds,
+// max(lo − s/‖c‖, s/‖c‖ − hi, 0)·free, into cand, and the group's largest into `best`.
+template <int W, int K>
 inline void scan_rows(const double* C, int m, int n, const double* x, const double* scale, const double* lo,
-                      const double* hi, const double* free, double* s, double* cand, int i0, ScanBest& best) {
-  Pack acc[B];
+                      const double* hi, const double* free, double* s, double* cand, int j0, ScanBest& best) {
+  using V = Vec<W>;
+  int off[K];
 #pragma GCC unroll 16
-  for (int k = 0; k < B; ++k) acc[k] = broadcast(0.0);
-  const double* Ci = C + i0;
+  for (int k = 0; k < K; ++k) off[k] = std::min((j0 + k) * W, m - W);
+  V acc[K];
+#pragma GCC unroll 16
+  for (int k = 0; k < K; ++k) acc[k] = V{};
   for (int c = 0; c < n; ++c) {
-    const Pack xc = broadcast(x[c]);
-    const double* Cc = Ci + static_cast<std::ptrdiff_t>(c) * m;
+    const V xc = splat<W>(x[c]);
+    const double* Cc = C + static_cast<std::ptrdiff_t>(c) * m;
 #pragma GCC unroll 16
-    for (int k = 0; k < B; ++k) acc[k] += xc * load_pack(Cc + 2 * k);
+    for (int k = 0; k < K; ++k) acc[k] += xc * load_vec<W>(Cc + off[k]);
   }
-  Pack block_max = broadcast(0.0);
+  V group_max = V{};
 #pragma GCC unroll 16
-  for (int k = 0; k < B; ++k) {
-    const int i = i0 + 2 * k;
-    store_pack(s + i, acc[k]);
-    const Pack v = acc[k] * load_pack(scale + i);
-    const Pack excess = max_pack(excess_over(load_pack(lo + i), load_pack(hi + i), v), broadcast(0.0));
-    const Pack e = excess * load_pack(free + i);
-    store_pack(cand + i, e);
-    block_max = max_pack(block_max, e);
+  for (int k = 0; k < K; ++k) {
+    const int i = off[k];
+    store_vec<W>(s + i, acc[k]);
+    const V v = acc[k] * load_vec<W>(scale + i);
+    const V excess = max_vec(max_vec(load_vec<W>(lo + i) - v, v - load_vec<W>(hi + i)), V{});
+    const V e = excess * load_vec<W>(free + i);
+    store_vec<W>(cand + i, e);
+    group_max = max_vec(group_max, e);
   }
-  best.take(block_max, i0);
+  double value = group_max[0];
+  for (int l = 1; l < W; ++l) value = std::max(value, group_max[l]);
+  best.take(broadcast(value), off[0]);
 }
 
-// f(i0) for the blocks of 2B rows that cover rows 0 … m - 1, the last one ending at row m (so
-// overlapping the one before when 2B does not divide m: its first rows computed twice, to the same
-// bits). Needs m ≥ 2B.
-template <int B, class F>
-inline void for_row_blocks(int m, F&& f) {
-  int i = 0;
-  for (; i + 2 * B <= m; i += 2 * B) f(i);
-  if (i < m) f(m - 2 * B);
-}
-
-// Σ_j C(i, j)² for the rows i0 … i0 + 2B - 1 of the column-major m×n C, in registers across the
-// columns (the same order of sums as a column-by-column pass)
-template <int B>
-inline void sum_squares_rows(const double* C, int m, int n, double* sum, int i0) {
-  Pack acc[B];
+// Σ_j C(i, j)² for the rows of the packs j0 … j0 + K − 1 of the column-major m×n C, in registers
+// across the columns (the same order of sums as a column-by-column pass)
+template <int W, int K>
+inline void sum_squares_rows(const double* C, int m, int n, double* sum, int j0) {
+  using V = Vec<W>;
+  int off[K];
 #pragma GCC unroll 16
-  for (int k = 0; k < B; ++k) acc[k] = broadcast(0.0);
-  const double* Ci = C + i0;
+  for (int k = 0; k < K; ++k) off[k] = std::min((j0 + k) * W, m - W);
+  V acc[K];
+#pragma GCC unroll 16
+  for (int k = 0; k < K; ++k) acc[k] = V{};
   for (int c = 0; c < n; ++c) {
-    const double* Cc = Ci + static_cast<std::ptrdiff_t>(c) * m;
+    const double* Cc = C + static_cast<std::ptrdiff_t>(c) * m;
 #pragma GCC unroll 16
-    for (int k = 0; k < B; ++k) {
-      const Pack v = load_pack(Cc + 2 * k);
+    for (int k = 0; k < K; ++k) {
+      const V v = load_vec<W>(Cc + off[k]);
       acc[k] += v * v;
     }
   }
 #pragma GCC unroll 16
-  for (int k = 0; k < B; ++k) store_pack(sum + i0 + 2 * k, acc[k]);
+  for (int k = 0; k < K; ++k) store_vec<W>(sum + off[k], acc[k]);
 }
 
 // The scan's thresholds of count pairs of sides (l, u), scaled by s when Scaled: with a = l·s and
@@ -351,47 +432,73 @@ inline void float_product_rows(const float* Cf, int ld, int n, const float* xf, 
 
 // y = A(:, c0:c1) x(c0:c1) for the NP×NP column-major A of a solve instantiated for NP: the rows in
 // registers (NP/2 packs, in two halves above 24 rows) across the columns, one store at the end
+// the widest pack (≤ kWide) whose width divides `rows`
+template <int Rows>
+constexpr int width_dividing() {
+  return kWide >= 8 && Rows % 8 == 0 ? 8 : (kWide >= 4 && Rows % 4 == 0 ? 4 : 2);
+}
+
+// y = A(:, c0:c1) x(c0:c1) for the NP×NP column-major A, Rows rows at a time in registers across the
+// columns (each row one lane, summed in column order: the same bits for any pack width)
 template <int NP, int Rows = (NP > 24 ? NP / 2 : NP)>
 inline void gemv_rows(const double* A, int c0, int c1, const double* x, double* y) {
   static_assert(NP % 4 == 0 && NP % Rows == 0);
+  constexpr int W = width_dividing<Rows>();
+  using V = Vec<W>;
   for (int i0 = 0; i0 < NP; i0 += Rows) {
-    Pack acc[Rows / 2];
+    V acc[Rows / W];
 #pragma GCC unroll 16
-    for (int k = 0; k < Rows / 2; ++k) acc[k] = broadcast(0.0);
+    for (int k = 0; k < Rows / W; ++k) acc[k] = V{};
     for (int c = c0; c < c1; ++c) {
-      const Pack xc = broadcast(x[c]);
+      const V xc = splat<W>(x[c]);
       const double* Ac = A + static_cast<std::ptrdiff_t>(c) * NP + i0;
 #pragma GCC unroll 16
-      for (int k = 0; k < Rows / 2; ++k) acc[k] += xc * load_pack(Ac + 2 * k);
+      for (int k = 0; k < Rows / W; ++k) acc[k] += xc * load_vec<W>(Ac + W * k);
     }
 #pragma GCC unroll 16
-    for (int k = 0; k < Rows / 2; ++k) store_pack(y + i0 + 2 * k, acc[k]);
+    for (int k = 0; k < Rows / W; ++k) store_vec<W>(y + i0 + W * k, acc[k]);
   }
 }
 
-// y = Aᵀx for the NP×NP column-major A: four columns at a time (sharing the loads of x), each a
-// sum of NP/2 pack products in two chains
+// y = Aᵀx for the NP×NP column-major A: four columns at a time (sharing the loads of x), each dot
+// product as four partial sums over the entries i ≡ 0, 1, 2, 3 (mod 4), added as (s₀ + s₂) + (s₁ + s₃)
+// (in two packs of two where the build has no AVX: the same sums, the same bits)
 template <int NP>
 inline void gemv_t_cols(const double* A, const double* x, double* y) {
   static_assert(NP % 4 == 0);
   for (int c = 0; c < NP; c += 4) {
     const double* A0 = A + static_cast<std::ptrdiff_t>(c) * NP;
-    Pack s[4], t[4];
+    if constexpr (kWide >= 4) {
+      using V = Vec<4>;
+      V s[4];
 #pragma GCC unroll 4
-    for (int k = 0; k < 4; ++k) s[k] = t[k] = broadcast(0.0);
+      for (int k = 0; k < 4; ++k) s[k] = V{};
 #pragma GCC unroll 16
-    for (int i = 0; i < NP; i += 4) {
-      const Pack xa = load_pack(x + i), xb = load_pack(x + i + 2);
+      for (int i = 0; i < NP; i += 4) {
+        const V xv = load_vec<4>(x + i);
+#pragma GCC unroll 4
+        for (int k = 0; k < 4; ++k) s[k] += load_vec<4>(A0 + k * NP + i) * xv;
+      }
+#pragma GCC unroll 4
+      for (int k = 0; k < 4; ++k) y[c + k] = (s[k][0] + s[k][2]) + (s[k][1] + s[k][3]);
+    } else {
+      Pack s[4], t[4];
+#pragma GCC unroll 4
+      for (int k = 0; k < 4; ++k) s[k] = t[k] = broadcast(0.0);
+#pragma GCC unroll 16
+      for (int i = 0; i < NP; i += 4) {
+        const Pack xa = load_pack(x + i), xb = load_pack(x + i + 2);
+#pragma GCC unroll 4
+        for (int k = 0; k < 4; ++k) {
+          s[k] += load_pack(A0 + k * NP + i) * xa;
+          t[k] += load_pack(A0 + k * NP + i + 2) * xb;
+        }
+      }
 #pragma GCC unroll 4
       for (int k = 0; k < 4; ++k) {
-        s[k] += load_pack(A0 + k * NP + i) * xa;
-        t[k] += load_pack(A0 + k * NP + i + 2) * xb;
+        const Pack sum = s[k] + t[k];
+        y[c + k] = sum[0] + sum[1];
       }
-    }
-#pragma GCC unroll 4
-    for (int k = 0; k < 4; ++k) {
-      const Pack sum = s[k] + t[k];
-      y[c + k] = sum[0] + sum[1];
     }
   }
 }
@@ -578,12 +685,13 @@ bool Solver::compute_row_scale(const Problem& p) {
   const int n = p.n(), m = p.m();
   double* sum = row_scale_.data();
   const double* C = p.C.data();
-  if (m >= 26) {
-    for_row_blocks<13>(m, [&](int i0) { sum_squares_rows<13>(C, m, n, sum, i0); });
-  } else if (m >= 8) {
-    for_row_blocks<4>(m, [&](int i0) { sum_squares_rows<4>(C, m, n, sum, i0); });
-  } else if (m >= 2) {
-    for_row_blocks<1>(m, [&](int i0) { sum_squares_rows<1>(C, m, n, sum, i0); });
+  if (m >= 2) {
+    with_row_width(m, [&](auto width) {
+      constexpr int W = decltype(width)::value;
+      for_pack_groups((m + W - 1) / W, [&](auto count, int j0) {
+        sum_squares_rows<W, decltype(count)::value>(C, m, n, sum, j0);
+      });
+    });
   } else if (m == 1) {
     sum[0] = 0.0;
     for (int j = 0; j < n; ++j) sum[0] += C[j] * C[j];
@@ -926,12 +1034,13 @@ double Solver::most_violated(const Problem& p, Active& add, bool allow_float) {
   const bool by_bound = allow_float && float_rows_valid_ && m > 0 && float_scan_rows(n, m, best.value, best.first);
   if (by_bound) {
     // (the rows' upper bounds are in cand, their block maxima in best)
-  } else if (m >= 26) {
-    for_row_blocks<13>(m, [&](int i0) { scan_rows<13>(C, m, n, x, sc, lo, hi, fr, sv, cand, i0, best); });
-  } else if (m >= 8) {
-    for_row_blocks<4>(m, [&](int i0) { scan_rows<4>(C, m, n, x, sc, lo, hi, fr, sv, cand, i0, best); });
   } else if (m >= 2) {
-    for_row_blocks<1>(m, [&](int i0) { scan_rows<1>(C, m, n, x, sc, lo, hi, fr, sv, cand, i0, best); });
+    with_row_width(m, [&](auto width) {
+      constexpr int W = decltype(width)::value;
+      for_pack_groups((m + W - 1) / W, [&](auto count, int j0) {
+        scan_rows<W, decltype(count)::value>(C, m, n, x, sc, lo, hi, fr, sv, cand, j0, best);
+      });
+    });
   } else if (m == 1) {
     sv[0] = dot(C, x, n);  // C is 1×n: its row is contiguous
     const double v = sv[0] * sc[0];
