@@ -503,6 +503,41 @@ inline void gemv_t_cols(const double* A, const double* x, double* y) {
   }
 }
 
+// y -= Σ_{k<k1} A(r, k) X(:, k) over whole columns of NP rows (A, X column-major, leading dimension
+// NP): update_from_left_columns with a compile-time trip count, the same sums in the same order
+template <int NP>
+inline void update_from_left_columns_full(const double* X, const double* A, int r, int k1, double* y) {
+  constexpr int W = width_dividing<NP>();
+  using V = Vec<W>;
+  const auto col = [](const double* M, int k) { return M + static_cast<std::ptrdiff_t>(k) * NP; };
+  V acc[NP / W];
+#pragma GCC unroll 16
+  for (int p = 0; p < NP / W; ++p) acc[p] = load_vec<W>(y + W * p);
+  int k = 0;
+  for (; k + 4 <= k1; k += 4) {
+    const double* X0 = col(X, k);
+    const double* X1 = col(X, k + 1);
+    const double* X2 = col(X, k + 2);
+    const double* X3 = col(X, k + 3);
+    const V a0 = splat<W>(col(A, k)[r]), a1 = splat<W>(col(A, k + 1)[r]);
+    const V a2 = splat<W>(col(A, k + 2)[r]), a3 = splat<W>(col(A, k + 3)[r]);
+#pragma GCC unroll 16
+    for (int p = 0; p < NP / W; ++p) {
+      const int i = W * p;
+      acc[p] -= (a0 * load_vec<W>(X0 + i) + a1 * load_vec<W>(X1 + i)) +
+                (a2 * load_vec<W>(X2 + i) + a3 * load_vec<W>(X3 + i));
+    }
+  }
+  for (; k < k1; ++k) {
+    const V a = splat<W>(-col(A, k)[r]);
+    const double* Xk = col(X, k);
+#pragma GCC unroll 16
+    for (int p = 0; p < NP / W; ++p) acc[p] += a * load_vec<W>(Xk + W * p);
+  }
+#pragma GCC unroll 16
+  for (int p = 0; p < NP / W; ++p) store_vec<W>(y + W * p, acc[p]);
+}
+
 // the products with J: register-blocked for a compile-time NP, the loops above for the run-time size
 template <int NP>
 inline void gemv(const double* A, int lda, int rows, int c0, int c1, const double* x, double* y) {
@@ -654,23 +689,39 @@ bool Solver::factorize(const Problem& p) {
   for (int j = 0; j < n; ++j) {
     double* Lj = L + static_cast<std::ptrdiff_t>(j) * np;
     const double* Hj = p.H.data() + static_cast<std::ptrdiff_t>(j) * n;
-    for (int i = j; i < n; ++i) Lj[i] = Hj[i];
-    // L(j:, j) = H(j:, j) - Σ_k L(j, k) L(j:, k)   (left-looking)
-    update_from_left_columns(L, L, j, np, 0, j, j, n, Lj);
+    // L(j:, j) = H(j:, j) - Σ_k L(j, k) L(j:, k)   (left-looking; for a compile-time NP over whole
+    // columns, the rows above j, ≈ 0 by the rounding of H(0:j, j) = L(0:j, :) L(j, :)ᵀ, then zeroed)
+    if constexpr (NP > 0) {
+      for (int i = 0; i < n; ++i) Lj[i] = Hj[i];
+      for (int i = n; i < NP; ++i) Lj[i] = 0.0;
+      update_from_left_columns_full<NP>(L, L, j, j, Lj);
+      for (int i = 0; i < j; ++i) Lj[i] = 0.0;
+    } else {
+      for (int i = j; i < n; ++i) Lj[i] = Hj[i];
+      update_from_left_columns(L, L, j, np, 0, j, j, n, Lj);
+    }
     const double pivot = Lj[j];
     // [NUMERIC] a pivot below 1e-14 of the largest diagonal: H is not (numerically) positive definite
     if (!(pivot > 1e-14 * hmax)) return false;
     const double ljj = std::sqrt(pivot), inv = 1.0 / ljj;
+    if constexpr (NP > 0) {
+      for (int i = 0; i < NP; ++i) Lj[i] *= inv;  // (the zeros above j and in the padding stay zero)
+    } else {
+      for (int i = j + 1; i < n; ++i) Lj[i] *= inv;
+    }
     Lj[j] = ljj;
-    for (int i = j + 1; i < n; ++i) Lj[i] *= inv;
   }
   // J = L⁻ᵀ: column i of J is row i of Y = L⁻¹, Y(i,:) = (e_iᵀ - Σ_{k<i} L(i,k) Y(k,:)) / L(i,i)
   // (left-looking, four earlier columns per pass; column k of J is zero below row k, so each pass
-  // runs over pad4(i) entries with no scalar tail)
+  // runs over pad4(i) entries with no scalar tail, or over all NP when NP is a compile-time size)
   for (int t = 0; t < np * np; ++t) J[t] = 0.0;
   for (int i = 0; i < n; ++i) {
     double* Ji = J + static_cast<std::ptrdiff_t>(i) * np;
-    update_from_left_columns(J, L, i, np, 0, i, 0, pad4(i), Ji);
+    if constexpr (NP > 0) {
+      update_from_left_columns_full<NP>(J, L, i, i, Ji);
+    } else {
+      update_from_left_columns(J, L, i, np, 0, i, 0, pad4(i), Ji);
+    }
     Ji[i] = 1.0;
     const double inv = 1.0 / L[i + static_cast<std::ptrdiff_t>(i) * np];
     for (int t = 0; t <= i; ++t) Ji[t] *= inv;
