@@ -314,11 +314,14 @@ inline void scan_rows(const double* C, int m, int n, const double* x, const doub
   V acc[K];
 #pragma GCC unroll 16
   for (int k = 0; k < K; ++k) acc[k] = V{};
+  // (only the last pack of all can start before j·W: the loads as offsets from one pointer)
+  const int last = off[K - 1] - off[0];
   for (int c = 0; c < n; ++c) {
     const V xc = splat<W>(x[c]);
-    const double* Cc = C + static_cast<std::ptrdiff_t>(c) * m;
+    const double* Cc = C + static_cast<std::ptrdiff_t>(c) * m + off[0];
 #pragma GCC unroll 16
-    for (int k = 0; k < K; ++k) acc[k] += xc * load_vec<W>(Cc + off[k]);
+    for (int k = 0; k < K - 1; ++k) acc[k] += xc * load_vec<W>(Cc + W * k);
+    acc[K - 1] += xc * load_vec<W>(Cc + last);
   }
   V group_max = V{};
 #pragma GCC unroll 16
@@ -347,11 +350,12 @@ inline void sum_squares_rows(const double* C, int m, int n, double* sum, int j0)
   V acc[K];
 #pragma GCC unroll 16
   for (int k = 0; k < K; ++k) acc[k] = V{};
+  const int last = off[K - 1] - off[0];
   for (int c = 0; c < n; ++c) {
-    const double* Cc = C + static_cast<std::ptrdiff_t>(c) * m;
+    const double* Cc = C + static_cast<std::ptrdiff_t>(c) * m + off[0];
 #pragma GCC unroll 16
     for (int k = 0; k < K; ++k) {
-      const V v = load_vec<W>(Cc + off[k]);
+      const V v = load_vec<W>(Cc + (k < K - 1 ? W * k : last));
       acc[k] += v * v;
     }
   }
@@ -673,6 +677,11 @@ bool Solver::validate(const Problem& p) const {
   return all_finite(p.g.data(), n);
 }
 
+// factorize() over whole columns of NP rows (twice the multiply-adds of the triangles, with no
+// run-time trip counts) where packs of four or more doubles make that cheaper: with AVX, not SSE2
+template <int NP>
+constexpr bool kWholeColumns = NP > 0 && kWide >= 4;
+
 // H = L Lᵀ (L lower triangular, kept in R_ as scratch; left-looking, four columns of L per pass),
 // then J = L⁻ᵀ, upper triangular (Goldfarb–Idnani's starting J for the empty working set), in the
 // np×np layout with zero padding.
@@ -689,9 +698,9 @@ bool Solver::factorize(const Problem& p) {
   for (int j = 0; j < n; ++j) {
     double* Lj = L + static_cast<std::ptrdiff_t>(j) * np;
     const double* Hj = p.H.data() + static_cast<std::ptrdiff_t>(j) * n;
-    // L(j:, j) = H(j:, j) - Σ_k L(j, k) L(j:, k)   (left-looking; for a compile-time NP over whole
-    // columns, the rows above j, ≈ 0 by the rounding of H(0:j, j) = L(0:j, :) L(j, :)ᵀ, then zeroed)
-    if constexpr (NP > 0) {
+    // L(j:, j) = H(j:, j) - Σ_k L(j, k) L(j:, k)   (left-looking; over whole columns, the rows above
+    // j, ≈ 0 by the rounding of H(0:j, j) = L(0:j, :) L(j, :)ᵀ, are zeroed after)
+    if constexpr (kWholeColumns<NP>) {
       for (int i = 0; i < n; ++i) Lj[i] = Hj[i];
       for (int i = n; i < NP; ++i) Lj[i] = 0.0;
       update_from_left_columns_full<NP>(L, L, j, j, Lj);
@@ -704,7 +713,7 @@ bool Solver::factorize(const Problem& p) {
     // [NUMERIC] a pivot below 1e-14 of the largest diagonal: H is not (numerically) positive definite
     if (!(pivot > 1e-14 * hmax)) return false;
     const double ljj = std::sqrt(pivot), inv = 1.0 / ljj;
-    if constexpr (NP > 0) {
+    if constexpr (kWholeColumns<NP>) {
       for (int i = 0; i < NP; ++i) Lj[i] *= inv;  // (the zeros above j and in the padding stay zero)
     } else {
       for (int i = j + 1; i < n; ++i) Lj[i] *= inv;
@@ -713,11 +722,11 @@ bool Solver::factorize(const Problem& p) {
   }
   // J = L⁻ᵀ: column i of J is row i of Y = L⁻¹, Y(i,:) = (e_iᵀ - Σ_{k<i} L(i,k) Y(k,:)) / L(i,i)
   // (left-looking, four earlier columns per pass; column k of J is zero below row k, so each pass
-  // runs over pad4(i) entries with no scalar tail, or over all NP when NP is a compile-time size)
+  // runs over pad4(i) entries with no scalar tail, or over all NP)
   for (int t = 0; t < np * np; ++t) J[t] = 0.0;
   for (int i = 0; i < n; ++i) {
     double* Ji = J + static_cast<std::ptrdiff_t>(i) * np;
-    if constexpr (NP > 0) {
+    if constexpr (kWholeColumns<NP>) {
       update_from_left_columns_full<NP>(J, L, i, i, Ji);
     } else {
       update_from_left_columns(J, L, i, np, 0, i, 0, pad4(i), Ji);
