@@ -86,7 +86,7 @@ Figure summarize(std::vector<double> v) {
 }
 
 void run_bench(bool as_json, std::uint64_t seed) {
-  constexpr int kCold = 500, kSteps = 1000;
+  constexpr int kCold = IkShapedQp::kColdProblems, kSteps = IkShapedQp::kSequenceSteps;
   // reference in the same run: an Eigen LLT of the same 19×19 H and one solve
   std::vector<double> llt_us, cold_us, warm_us, told_us, drift_us, cold_iterations;
   int changes_warm = 0, changes_drift = 0, direct_drift = 0, optimal = 0, total = 0;
@@ -198,9 +198,19 @@ void add_qp_commands(Commands& c) {
   CLI::App& bench = *c.bench.add_subcommand("qp", "QP solve times (cold, warm, drift) on IK-shaped problems");
   static bool bench_json = false;
   static std::uint64_t seed = 1;
+  static std::string write_dir;
   bench.add_flag("--json", bench_json, "Print one JSON object of named figures");
   bench.add_option("--seed", seed, "Seed of the problem generator");
+  bench.add_option("--write-problems", write_dir,
+                   "Also write the problems it times to DIR as cold.jsonl, warm.jsonl, drift.jsonl (problem files, "
+                   "docs/qp.md), to time another solver on exactly them");
   bench.callback([&c] {
+    // (written first: a folder that cannot be made fails before the timing)
+    if (!write_dir.empty()) {
+      write_bench_qp_problems(write_dir, seed);
+      std::fprintf(stderr, "wrote %d cold problems and two %d-step sequences to %s\n", IkShapedQp::kColdProblems,
+                   IkShapedQp::kSequenceSteps, write_dir.c_str());
+    }
     run_bench(bench_json, seed);
     c.exit_code = kExitOk;
   });

@@ -333,4 +333,23 @@ void IkShapedQp::step(bool drift_matrices) {
   }
 }
 
+void write_bench_qp_problems(const std::filesystem::path& dir, std::uint64_t seed, int cold, int steps) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw RuntimeFailure("cannot create the folder " + dir.string() + ": " + ec.message());
+  const auto write_all = [](const std::filesystem::path& path, int count, auto&& next) {
+    std::ofstream out(path);
+    for (int k = 0; k < count && out; ++k) write_qp_json(out, next(k));
+    if (!out) throw RuntimeFailure("cannot write " + path.string());
+  };
+  write_all(dir / "cold.jsonl", cold, [&](int k) { return IkShapedQp(seed + static_cast<std::uint64_t>(k)).problem(); });
+  for (const bool drift : {false, true}) {
+    IkShapedQp gen(seed);
+    write_all(dir / (drift ? "drift.jsonl" : "warm.jsonl"), steps, [&](int) {
+      gen.step(drift);
+      return gen.problem();
+    });
+  }
+}
+
 }  // namespace duet::app

@@ -32,12 +32,16 @@ void write_qp_json(std::ostream& out, const qp::Problem& p);
 void write_qp_json(const std::filesystem::path& path, const qp::Problem& p);
 
 // Problems shaped like the IK's QP: n = 19, 50 two-sided rows, 19 two-sided bounds, 4–16 active
-// at the optimum. step() moves g, l, u, lb, ub (and, with drift_matrices, H and C) slowly along
+// at the optimum. `duet bench qp` times kColdProblems of them, IkShapedQp(seed + k), cold, and two
+// kSequenceSteps-step sequences of IkShapedQp(seed), each problem after one step(false) (warm) or
+// step(true) (drift). step() moves g, l, u, lb, ub (and, with drift_matrices, H and C) slowly along
 // smooth seeded paths, so that the active set changes on a few percent of the steps.
 class IkShapedQp {
  public:
   static constexpr int kN = 19;
   static constexpr int kRows = 50;
+  static constexpr int kColdProblems = 500;
+  static constexpr int kSequenceSteps = 1000;
   explicit IkShapedQp(std::uint64_t seed);
   const qp::Problem& problem() const { return p_; }
   void step(bool drift_matrices);
@@ -49,5 +53,12 @@ class IkShapedQp {
   VectorXd phase_g_, phase_b_;
   int t_ = 0;
 };
+
+// The problems `duet bench qp` times, as JSON-lines files in `dir` (created if missing): cold.jsonl
+// (the first `cold` of the cold problems), warm.jsonl and drift.jsonl (the first `steps` of the two
+// sequences), so that another solver can be timed on exactly them. RuntimeFailure naming the path
+// when a file cannot be written.
+void write_bench_qp_problems(const std::filesystem::path& dir, std::uint64_t seed,
+                             int cold = IkShapedQp::kColdProblems, int steps = IkShapedQp::kSequenceSteps);
 
 }  // namespace duet::app

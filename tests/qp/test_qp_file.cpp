@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <sstream>
 
@@ -121,6 +122,49 @@ TEST(QpFile, SidesAtTheWrongInfinityReadBackAsThemselves) {
   EXPECT_EQ(q.lb, p.lb) << out.str();
   EXPECT_EQ(q.ub, p.ub) << out.str();
   EXPECT_EQ(Solver().solve(q).status, Status::Invalid);
+}
+
+// `duet bench qp --write-problems`: the files hold the bench's problems bit for bit, in its order
+// (cold: IkShapedQp(seed + k); warm and drift: IkShapedQp(seed) after k + 1 steps), and a folder that
+// cannot be made is a RuntimeFailure that names it
+TEST(QpFile, BenchProblemsWrittenAreTheOnesTheBenchTimes) {
+  const auto dir = std::filesystem::temp_directory_path() / "duet_test_bench_problems";
+  std::filesystem::remove_all(dir);
+  constexpr std::uint64_t kSeed = 7;
+  app::write_bench_qp_problems(dir, kSeed, 3, 4);
+  const auto expect_same = [](const Problem& q, const Problem& p) {
+    EXPECT_EQ(q.H, p.H);
+    EXPECT_EQ(q.g, p.g);
+    EXPECT_EQ(q.C, p.C);
+    EXPECT_EQ(q.l, p.l);
+    EXPECT_EQ(q.u, p.u);
+    EXPECT_EQ(q.lb, p.lb);
+    EXPECT_EQ(q.ub, p.ub);
+  };
+  const auto cold = app::read_qp_file(dir / "cold.jsonl");
+  ASSERT_EQ(cold.size(), 3u);
+  for (int k = 0; k < 3; ++k) expect_same(cold[k].problem, app::IkShapedQp(kSeed + k).problem());
+  for (const bool drift : {false, true}) {
+    const auto steps = app::read_qp_file(dir / (drift ? "drift.jsonl" : "warm.jsonl"));
+    ASSERT_EQ(steps.size(), 4u);
+    app::IkShapedQp gen(kSeed);
+    for (int k = 0; k < 4; ++k) {
+      gen.step(drift);
+      expect_same(steps[k].problem, gen.problem());
+    }
+    // the drift sequence moves H and C, the warm one does not
+    EXPECT_EQ(steps[3].problem.H == steps[0].problem.H, !drift);
+  }
+  std::filesystem::remove_all(dir);
+  const auto file = std::filesystem::temp_directory_path() / "duet_test_bench_problems_file";
+  { std::ofstream(file) << "x"; }
+  try {
+    app::write_bench_qp_problems(file / "sub", kSeed, 1, 1);
+    ADD_FAILURE() << "no error for a folder under a file";
+  } catch (const RuntimeFailure& e) {
+    EXPECT_NE(std::string(e.what()).find((file / "sub").string()), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(file);
 }
 
 }  // namespace
