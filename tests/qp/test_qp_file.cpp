@@ -17,6 +17,17 @@ namespace {
 
 const std::filesystem::path kData = DUET_TEST_DATA_DIR "/qp";
 
+// q holds p's data bit for bit
+void expect_same_problem(const Problem& q, const Problem& p) {
+  EXPECT_EQ(q.H, p.H);
+  EXPECT_EQ(q.g, p.g);
+  EXPECT_EQ(q.C, p.C);
+  EXPECT_EQ(q.l, p.l);
+  EXPECT_EQ(q.u, p.u);
+  EXPECT_EQ(q.lb, p.lb);
+  EXPECT_EQ(q.ub, p.ub);
+}
+
 TEST(QpFile, Hs21ReadsAndSolvesToItsKnownOptimum) {
   const auto problems = app::read_qp_file(kData / "hs21.json");
   ASSERT_EQ(problems.size(), 1u);
@@ -91,14 +102,7 @@ TEST(QpFile, WrittenProblemsReadBackBitForBit) {
     app::write_qp_json(out, p);
     const std::string text = out.str();
     EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1);
-    const Problem q = app::parse_qp_json(text, "written");
-    EXPECT_EQ(q.H, p.H);
-    EXPECT_EQ(q.g, p.g);
-    EXPECT_EQ(q.C, p.C);
-    EXPECT_EQ(q.l, p.l);
-    EXPECT_EQ(q.u, p.u);
-    EXPECT_EQ(q.lb, p.lb);
-    EXPECT_EQ(q.ub, p.ub);
+    expect_same_problem(app::parse_qp_json(text, "written"), p);
   }
 }
 
@@ -132,25 +136,16 @@ TEST(QpFile, BenchProblemsWrittenAreTheOnesTheBenchTimes) {
   std::filesystem::remove_all(dir);
   constexpr std::uint64_t kSeed = 7;
   app::write_bench_qp_problems(dir, kSeed, 3, 4);
-  const auto expect_same = [](const Problem& q, const Problem& p) {
-    EXPECT_EQ(q.H, p.H);
-    EXPECT_EQ(q.g, p.g);
-    EXPECT_EQ(q.C, p.C);
-    EXPECT_EQ(q.l, p.l);
-    EXPECT_EQ(q.u, p.u);
-    EXPECT_EQ(q.lb, p.lb);
-    EXPECT_EQ(q.ub, p.ub);
-  };
   const auto cold = app::read_qp_file(dir / "cold.jsonl");
   ASSERT_EQ(cold.size(), 3u);
-  for (int k = 0; k < 3; ++k) expect_same(cold[k].problem, app::IkShapedQp(kSeed + k).problem());
+  for (int k = 0; k < 3; ++k) expect_same_problem(cold[k].problem, app::IkShapedQp(kSeed + k).problem());
   for (const bool drift : {false, true}) {
     const auto steps = app::read_qp_file(dir / (drift ? "drift.jsonl" : "warm.jsonl"));
     ASSERT_EQ(steps.size(), 4u);
     app::IkShapedQp gen(kSeed);
     for (int k = 0; k < 4; ++k) {
       gen.step(drift);
-      expect_same(steps[k].problem, gen.problem());
+      expect_same_problem(steps[k].problem, gen.problem());
     }
     // the drift sequence moves H and C, the warm one does not
     EXPECT_EQ(steps[3].problem.H == steps[0].problem.H, !drift);
