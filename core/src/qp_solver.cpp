@@ -434,16 +434,15 @@ inline void float_product_rows(const float* Cf, int ld, int n, const float* xf, 
   for (int k = 0; k < B; ++k) std::memcpy(vf + i0 + 4 * k, &acc[k], sizeof acc[k]);
 }
 
-// y = A(:, c0:c1) x(c0:c1) for the NP×NP column-major A of a solve instantiated for NP: the rows in
-// registers (NP/2 packs, in two halves above 24 rows) across the columns, one store at the end
-// the widest pack (≤ kWide) whose width divides `rows`
+// the widest pack (≤ kWide) whose width divides Rows
 template <int Rows>
 constexpr int width_dividing() {
   return kWide >= 8 && Rows % 8 == 0 ? 8 : (kWide >= 4 && Rows % 4 == 0 ? 4 : 2);
 }
 
-// y = A(:, c0:c1) x(c0:c1) for the NP×NP column-major A, Rows rows at a time in registers across the
-// columns (each row one lane, summed in column order: the same bits for any pack width)
+// y = A(:, c0:c1) x(c0:c1) for the NP×NP column-major A of a solve instantiated for NP: Rows rows
+// (all NP, or two halves above 24) at a time in registers across the columns, one store at the end
+// (each row one lane, summed in column order: the same bits for any pack width)
 template <int NP, int Rows = (NP > 24 ? NP / 2 : NP)>
 inline void gemv_rows(const double* A, int c0, int c1, const double* x, double* y) {
   static_assert(NP % 4 == 0 && NP % Rows == 0);
