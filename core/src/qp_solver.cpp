@@ -188,39 +188,10 @@ inline void gemv_t_dots(const double* A, int np, const double* x, double* y) {
   }
 }
 
-// Two doubles in one SSE2 register (GCC/Clang vector extension): the row-blocked product C·x keeps
-// its accumulators in registers, which the axpy form above cannot for C's 50-odd rows
-using Pack = double __attribute__((vector_size(16)));
-inline Pack load_pack(const double* a) {
-  Pack v;
-  std::memcpy(&v, a, sizeof v);
-  return v;
-}
-inline void store_pack(double* a, Pack v) { std::memcpy(a, &v, sizeof v); }
-inline Pack broadcast(double a) { return Pack{a, a}; }
-inline Pack max_pack(Pack a, Pack b) { return a > b ? a : b; }
-
-// The signed excess of v over the thresholds lo, hi: max(lo - v, v - hi), > 0 when v is outside
-inline Pack excess_over(Pack lo, Pack hi, Pack v) { return max_pack(lo - v, v - hi); }
-inline double excess_over(double lo, double hi, double v) { return std::max(lo - v, v - hi); }
-
-// The largest scaled excess seen so far and the first entry of the block of the scan it was found
-// in; a block takes over only when its largest is strictly larger, so the first of equal maxima is
-// kept (most_violated searches that block for it)
-struct ScanBest {
-  double value = 0.0;
-  int first = 0;
-  void take(Pack block_max, int block_first) {
-    const double v = std::max(block_max[0], block_max[1]);
-    if (v > value) {
-      value = v;
-      first = block_first;
-    }
-  }
-};
-
-// Packs of W doubles for the kernels over C's rows (vector extensions): the widest the build has,
-// kWide = 8 with AVX-512, 4 with AVX, else 2 (SSE2). Rows go in packs of W, pack j at row
+// Packs of W doubles in one register (GCC/Clang vector extensions): the row-blocked products keep
+// their accumulators in registers, which the axpy form above cannot for C's 50-odd rows. W = 2 is an
+// SSE2 register (Pack); the kernels over C's rows and the products with J take the widest the build
+// has, kWide = 8 with AVX-512, 4 with AVX, else 2. Rows go in packs of W, pack j at row
 // o_j = min(jW, m − W): the last pack ends at row m and overlaps the one before when W does not
 // divide m, its first rows computed twice to the same bits. Each row keeps one lane across all
 // columns, so the sums (and every result) are the same whatever W.
@@ -228,7 +199,7 @@ template <int W>
 struct VecOf;
 template <>
 struct VecOf<2> {
-  using type = Pack;
+  using type = double __attribute__((vector_size(16)));
 };
 template <>
 struct VecOf<4> {
@@ -240,6 +211,7 @@ struct VecOf<8> {
 };
 template <int W>
 using Vec = typename VecOf<W>::type;
+using Pack = Vec<2>;
 #if defined(__AVX512F__)
 constexpr int kWide = 8;
 #elif defined(__AVX__)
@@ -269,6 +241,34 @@ template <class V>
 inline V max_vec(V a, V b) {
   return a > b ? a : b;
 }
+// the number of doubles in a pack
+template <class V>
+constexpr int lanes = static_cast<int>(sizeof(V) / sizeof(double));
+
+// The signed excess of v over the thresholds lo, hi: max(lo - v, v - hi), > 0 when v is outside
+template <class V>
+inline V excess_over(V lo, V hi, V v) {
+  return max_vec(lo - v, v - hi);
+}
+inline double excess_over(double lo, double hi, double v) { return std::max(lo - v, v - hi); }
+
+// The largest scaled excess seen so far and the first entry of the group of the scan it was found
+// in; a group takes over only when its largest is strictly larger, so the first of equal maxima is
+// kept (most_violated searches that group for it)
+struct ScanBest {
+  double value = 0.0;
+  int first = 0;
+  template <class V>
+  void take(V group_max, int group_first) {
+    double v = group_max[0];
+    for (int l = 1; l < lanes<V>; ++l) v = std::max(v, group_max[l]);
+    if (v > value) {
+      value = v;
+      first = group_first;
+    }
+  }
+  void take(double group_max, int group_first) { take(splat<2>(group_max), group_first); }
+};
 
 // f(std::integral_constant<int, K>{}, j0) for groups of K ≤ kPacksPerPass consecutive packs
 // j0 … j0 + K − 1 that cover the `packs` packs (K a compile-time trip count for every group)
@@ -301,6 +301,16 @@ inline void with_row_width(int m, F&& f) {
   f(std::integral_constant<int, 2>{});
 }
 
+// The first rows of the packs j0 … j0 + K − 1 of m rows in off; returns the last one's offset from
+// the first: only the last pack of all can start before j·W, so the others are off[0] + W·k and the
+// loads go as offsets from one pointer
+template <int W, int K>
+inline int pack_rows(int j0, int m, int (&off)[K]) {
+#pragma GCC unroll 16
+  for (int k = 0; k < K; ++k) off[k] = std::min((j0 + k) * W, m - W);
+  return off[K - 1] - off[0];
+}
+
 // The scan's packs j0 … j0 + K − 1 in one pass: s = C x with K accumulators over all n columns (C
 // column-major, leading dimension m), then the scaled excess of each row over its thresholds,
 // max(lo − s/‖c‖, s/‖c‖ − hi, 0)·free, into cand, and the group's largest into `best`.
@@ -309,13 +319,10 @@ inline void scan_rows(const double* C, int m, int n, const double* x, const doub
                       const double* hi, const double* free, double* s, double* cand, int j0, ScanBest& best) {
   using V = Vec<W>;
   int off[K];
-#pragma GCC unroll 16
-  for (int k = 0; k < K; ++k) off[k] = std::min((j0 + k) * W, m - W);
+  const int last = pack_rows<W>(j0, m, off);
   V acc[K];
 #pragma GCC unroll 16
   for (int k = 0; k < K; ++k) acc[k] = V{};
-  // (only the last pack of all can start before j·W: the loads as offsets from one pointer)
-  const int last = off[K - 1] - off[0];
   for (int c = 0; c < n; ++c) {
     const V xc = splat<W>(x[c]);
     const double* Cc = C + static_cast<std::ptrdiff_t>(c) * m + off[0];
@@ -329,14 +336,12 @@ inline void scan_rows(const double* C, int m, int n, const double* x, const doub
     const int i = off[k];
     store_vec<W>(s + i, acc[k]);
     const V v = acc[k] * load_vec<W>(scale + i);
-    const V excess = max_vec(max_vec(load_vec<W>(lo + i) - v, v - load_vec<W>(hi + i)), V{});
+    const V excess = max_vec(excess_over(load_vec<W>(lo + i), load_vec<W>(hi + i), v), V{});
     const V e = excess * load_vec<W>(free + i);
     store_vec<W>(cand + i, e);
     group_max = max_vec(group_max, e);
   }
-  double value = group_max[0];
-  for (int l = 1; l < W; ++l) value = std::max(value, group_max[l]);
-  best.take(broadcast(value), off[0]);
+  best.take(group_max, off[0]);
 }
 
 // Σ_j C(i, j)² for the rows of the packs j0 … j0 + K − 1 of the column-major m×n C, in registers
@@ -345,19 +350,19 @@ template <int W, int K>
 inline void sum_squares_rows(const double* C, int m, int n, double* sum, int j0) {
   using V = Vec<W>;
   int off[K];
-#pragma GCC unroll 16
-  for (int k = 0; k < K; ++k) off[k] = std::min((j0 + k) * W, m - W);
+  const int last = pack_rows<W>(j0, m, off);
   V acc[K];
 #pragma GCC unroll 16
   for (int k = 0; k < K; ++k) acc[k] = V{};
-  const int last = off[K - 1] - off[0];
   for (int c = 0; c < n; ++c) {
     const double* Cc = C + static_cast<std::ptrdiff_t>(c) * m + off[0];
 #pragma GCC unroll 16
-    for (int k = 0; k < K; ++k) {
-      const V v = load_vec<W>(Cc + (k < K - 1 ? W * k : last));
+    for (int k = 0; k < K - 1; ++k) {
+      const V v = load_vec<W>(Cc + W * k);
       acc[k] += v * v;
     }
+    const V v = load_vec<W>(Cc + last);
+    acc[K - 1] += v * v;
   }
 #pragma GCC unroll 16
   for (int k = 0; k < K; ++k) store_vec<W>(sum + off[k], acc[k]);
@@ -371,23 +376,23 @@ template <bool Scaled>
 inline bool side_thresholds(const double* l, const double* u, const double* s, int count, double tol, double* lo,
                             double* hi, double* lower, double* upper) {
   using Mask = long long __attribute__((vector_size(16)));
-  const Pack t = broadcast(tol), one = broadcast(1.0), zero = broadcast(0.0);
-  const auto abs_pack = [](Pack v) { return max_pack(v, -v); };
+  const Pack t = splat<2>(tol), one = splat<2>(1.0), zero = splat<2>(0.0);
+  const auto abs_pack = [](Pack v) { return max_vec(v, -v); };
   Mask ok = {-1, -1};
   int i = 0;
   for (; i + 2 <= count; i += 2) {
-    const Pack L = load_pack(l + i), U = load_pack(u + i);
+    const Pack L = load_vec<2>(l + i), U = load_vec<2>(u + i);
     ok &= (U - L >= zero);
     Pack a = L, b = U;
     if constexpr (Scaled) {
-      const Pack S = load_pack(s + i);
+      const Pack S = load_vec<2>(s + i);
       a = L * S;
       b = U * S;
     }
-    store_pack(lo + i, a - t * (one + abs_pack(a)));
-    store_pack(hi + i, b + t * (one + abs_pack(b)));
-    store_pack(lower + i, L);
-    store_pack(upper + i, -U);
+    store_vec<2>(lo + i, a - t * (one + abs_pack(a)));
+    store_vec<2>(hi + i, b + t * (one + abs_pack(b)));
+    store_vec<2>(lower + i, L);
+    store_vec<2>(upper + i, -U);
   }
   bool valid = ok[0] != 0 && ok[1] != 0;
   for (; i < count; ++i) {
@@ -487,14 +492,14 @@ inline void gemv_t_cols(const double* A, const double* x, double* y) {
     } else {
       Pack s[4], t[4];
 #pragma GCC unroll 4
-      for (int k = 0; k < 4; ++k) s[k] = t[k] = broadcast(0.0);
+      for (int k = 0; k < 4; ++k) s[k] = t[k] = splat<2>(0.0);
 #pragma GCC unroll 16
       for (int i = 0; i < NP; i += 4) {
-        const Pack xa = load_pack(x + i), xb = load_pack(x + i + 2);
+        const Pack xa = load_vec<2>(x + i), xb = load_vec<2>(x + i + 2);
 #pragma GCC unroll 4
         for (int k = 0; k < 4; ++k) {
-          s[k] += load_pack(A0 + k * NP + i) * xa;
-          t[k] += load_pack(A0 + k * NP + i + 2) * xb;
+          s[k] += load_vec<2>(A0 + k * NP + i) * xa;
+          t[k] += load_vec<2>(A0 + k * NP + i + 2) * xb;
         }
       }
 #pragma GCC unroll 4
@@ -801,15 +806,15 @@ void Solver::build_float_rows(const Problem& p) {
   // more than the rounding to float and the sum's own can add (1 + 2⁻²⁴ and n·2⁻⁵³)
   constexpr double kRoundedUp = 1.0 + 0x1p-22;
   const auto rows = [&](int i) {
-    const Pack scale = load_pack(sc + i);
-    Pack sum = broadcast(0.0);
+    const Pack scale = load_vec<2>(sc + i);
+    Pack sum = splat<2>(0.0);
     for (int j = 0; j < n; ++j) {
-      const Pack c = load_pack(C + static_cast<std::ptrdiff_t>(j) * m + i) * scale;
+      const Pack c = load_vec<2>(C + static_cast<std::ptrdiff_t>(j) * m + i) * scale;
       const FPair f = __builtin_convertvector(c, FPair);
       std::memcpy(Cf + static_cast<std::ptrdiff_t>(j) * ld + i, &f, sizeof f);
-      sum += max_pack(c, -c);
+      sum += max_vec(c, -c);
     }
-    store_pack(a1 + i, sum * broadcast(kRoundedUp));
+    store_vec<2>(a1 + i, sum * splat<2>(kRoundedUp));
   };
   int i = 0;
   for (; i + 2 <= m; i += 2) rows(i);
@@ -1104,20 +1109,20 @@ double Solver::most_violated(const Problem& p, Active& add, bool allow_float) {
     sv[0] = dot(C, x, n);  // C is 1×n: its row is contiguous
     const double v = sv[0] * sc[0];
     cand[0] = std::max(excess_over(lo[0], hi[0], v), 0.0) * fr[0];
-    best.take(broadcast(cand[0]), 0);
+    best.take(cand[0], 0);
   }
   // bounds: the same with s = x and no scale, in pairs (the last pair ends at n), as one block
   if (n >= 1) {
     const auto excess = [&](int j) {
       const int k = m + j;
-      const Pack v = load_pack(x + j);
-      return max_pack(excess_over(load_pack(lo + k), load_pack(hi + k), v), broadcast(0.0)) * load_pack(fr + k);
+      const Pack v = load_vec<2>(x + j);
+      return max_vec(excess_over(load_vec<2>(lo + k), load_vec<2>(hi + k), v), splat<2>(0.0)) * load_vec<2>(fr + k);
     };
-    Pack block_max = broadcast(0.0);
+    Pack block_max = splat<2>(0.0);
     const auto pair = [&](int j) {
       const Pack e = excess(j);
-      store_pack(cand + m + j, e);
-      block_max = max_pack(block_max, e);
+      store_vec<2>(cand + m + j, e);
+      block_max = max_vec(block_max, e);
     };
     if (n >= 2) {
       int j = 0;
@@ -1125,7 +1130,7 @@ double Solver::most_violated(const Problem& p, Active& add, bool allow_float) {
       if (j < n) pair(n - 2);
     } else {
       cand[m] = std::max(excess_over(lo[m], hi[m], x[0]), 0.0) * fr[m];
-      block_max = broadcast(cand[m]);
+      block_max = splat<2>(cand[m]);
     }
     best.take(block_max, m);
   }
@@ -1180,16 +1185,16 @@ bool Solver::float_scan_rows(int n, int m, double& best_value, int& best_first) 
   for (; i0 < ld; i0 += 4) float_product_rows<1>(Cf, ld, n, xf, vf, i0);
   // [NUMERIC] the absolute term covers float underflow (each rounding below 2⁻¹²⁶ errs by < 1e-45)
   const double gamma = 1.01 * (n + 3) * 0x1p-24;
-  const Pack gx = broadcast(gamma * xmax), tiny = broadcast((n + 3) * 1e-44), zero = broadcast(0.0);
+  const Pack gx = splat<2>(gamma * xmax), tiny = splat<2>((n + 3) * 1e-44), zero = splat<2>(0.0);
   const double *lo = lo_.data(), *hi = hi_.data(), *fr = free_.data(), *a1 = float_row_l1_.data();
   double* cand = scan_.data();
   // pairs of rows (for an odd m the last pair ends at row m, its first row done twice to the same
   // bits; a single row alone), the largest of each 26 rows kept for the search
   const auto upper_bounds = [&](int i) {
     const Pack v = load_fpair_as_pack(vf + i);
-    const Pack e = excess_over(load_pack(lo + i), load_pack(hi + i), v) + (load_pack(a1 + i) * gx + tiny);
-    const Pack c = max_pack(e, zero) * load_pack(fr + i);
-    store_pack(cand + i, c);
+    const Pack e = excess_over(load_vec<2>(lo + i), load_vec<2>(hi + i), v) + (load_vec<2>(a1 + i) * gx + tiny);
+    const Pack c = max_vec(e, zero) * load_vec<2>(fr + i);
+    store_vec<2>(cand + i, c);
     return c;
   };
   if (m == 1) {
@@ -1203,8 +1208,8 @@ bool Solver::float_scan_rows(int n, int m, double& best_value, int& best_first) 
     const int last = std::min(first + 26, m);  // rows first … last - 1
     Pack block_max = zero;
     int i = first;
-    for (; i + 2 <= last; i += 2) block_max = max_pack(block_max, upper_bounds(i));
-    if (i < last) block_max = max_pack(block_max, upper_bounds(last - 2));
+    for (; i + 2 <= last; i += 2) block_max = max_vec(block_max, upper_bounds(i));
+    if (i < last) block_max = max_vec(block_max, upper_bounds(last - 2));
     // (a block of one row is the pair that ends at it: the search starts one row earlier)
     best.take(block_max, std::min(first, last - 2));
   }
