@@ -5,8 +5,10 @@ add_library(duet_app STATIC ${DUET_APP_SOURCES})
 target_include_directories(duet_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(duet_app PUBLIC duet_core duet_sim yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE $<BUILD_INTERFACE:duet_warnings>)
-target_compile_definitions(duet_app PUBLIC DUET_SOURCE_DIR="${DUET_SOURCE_DIR}"
-  DUET_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/duet")
+# the data folders only where they are read (paths.cpp), so that no other object depends on where
+# the source tree or the install prefix is
+set_source_files_properties(paths.cpp PROPERTIES COMPILE_DEFINITIONS
+  "DUET_SOURCE_DIR=\"${DUET_SOURCE_DIR}\";DUET_INSTALL_DATADIR=\"${CMAKE_INSTALL_FULL_DATADIR}/duet\"")
 add_executable(duet main.cpp)
 target_link_libraries(duet PRIVATE duet_app duet_warnings)
 install(TARGETS duet)

@@ -16,7 +16,8 @@ foreach(area IN LISTS DUET_TEST_AREAS)
   target_link_libraries(test_${area} PRIVATE duet_app GTest::gtest_main duet_warnings)
   target_include_directories(test_${area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(test_${area} PRIVATE DUET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    DUET_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared" DUET_BINARY="$<TARGET_FILE:duet>")
+    DUET_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared" DUET_BINARY="$<TARGET_FILE:duet>"
+    DUET_SOURCE_DIR="${DUET_SOURCE_DIR}")
   add_dependencies(test_${area} duet)
   gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
