@@ -35,6 +35,7 @@ void add_bench_e1_commands(Commands& c) {
 
     // bare MuJoCo: the same scene at home, zero controls, the scenario's duration
     RobotSetup robot = RobotSetup::load(s.urdf, s.mjcf, s.home);
+    robot.plant.set_timestep(s.dt / s.substeps);  // the closed loop's physics step
     const mjModel& m = robot.plant.model();
     mjData* d = &robot.plant.mutable_data();
     mju_zero(d->ctrl, m.nu);

@@ -179,6 +179,7 @@ ik::IKSettings ik_settings(const Scenario& s) {
 RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   // ---- set-up: everything that can be wrong with the input fails here, before the output folder
   RobotSetup robot = RobotSetup::load(s.urdf, s.mjcf, s.home);
+  robot.plant.set_timestep(s.dt / s.substeps);  // one control period of the plant is Δt
   ik::BimanualIK ik(robot.model, ik_settings(s));
   ik.reset(robot.q_home_qp);
   ik::InverseDynamicsStabilizer stabilizer(robot.model, ik::StabilizerGains::uniform(robot.model.nv(), s.stabilizer_omega));

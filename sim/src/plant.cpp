@@ -187,6 +187,11 @@ void Plant::apply_curve() {
   }
 }
 
+void Plant::set_timestep(double h) {
+  if (!(h > 0.0 && h <= 0.1)) throw InputError(path_, "timestep", "the physics step must lie in (0, 0.1] s");
+  model_->opt.timestep = h;
+}
+
 StepStatus Plant::step(int n_substeps) {
   const mjModel* m = model_.get();
   mjData* d = data_.get();

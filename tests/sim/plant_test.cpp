@@ -204,6 +204,44 @@ TEST(PlantState, ReadingsDescribeTheStateAfterTheStep) {
   EXPECT_NE(qd[0], 0.0);
 }
 
+TEST(PlantStep, SubstepsOfASetTimestepSpanOneControlPeriod) {
+  // 10 substeps of 0.1 ms are one 1 ms control period: MuJoCo's own clock says so, and a body in
+  // free fall (the gripper's slide joint, whose axis is not horizontal, is enough) moves as it does
+  // in one 1 ms step of the same plant to O(h) of the Euler step
+  Plant fine = Plant::load(kScene);
+  Plant coarse = Plant::load(kScene);
+  EXPECT_EQ(fine.timestep(), 1e-3);  // the model file's
+  fine.set_timestep(1e-4);
+  EXPECT_EQ(fine.timestep(), 1e-4);
+  const double t0 = fine.time();
+  for (int k = 0; k < 100; ++k) {
+    ASSERT_TRUE(fine.step(10).ok());
+    ASSERT_TRUE(coarse.step(1).ok());
+  }
+  EXPECT_NEAR(fine.time() - t0, 0.1, 1e-12);
+  EXPECT_NEAR(coarse.time() - t0, 0.1, 1e-12);
+  // the arms fall under zero torque: after 0.1 s both plants have moved the same joints by about
+  // the same amount (Euler at 1 ms against 0.1 ms: within 10 %)
+  const JointSet j = fine.joints({"r_shoulder_pitch", "l_elbow_pitch"});
+  VectorXd q_fine(2), q_coarse(2), q_home(2);
+  Plant home = Plant::load(kScene);
+  home.read_q(j, q_home);
+  fine.read_q(j, q_fine);
+  coarse.read_q(j, q_coarse);
+  for (int i = 0; i < 2; ++i) {
+    const double moved = q_coarse[i] - q_home[i];
+    ASSERT_GT(std::abs(moved), 1e-3);
+    EXPECT_NEAR(q_fine[i] - q_home[i], moved, 0.1 * std::abs(moved));
+  }
+}
+
+TEST(PlantStep, TimestepOutsideItsRangeIsRefused) {
+  Plant plant = Plant::load(kScene);
+  for (const double h : {0.0, -1e-3, 0.2, std::numeric_limits<double>::quiet_NaN()})
+    EXPECT_THROW(plant.set_timestep(h), InputError) << h;
+  EXPECT_EQ(plant.timestep(), 1e-3);
+}
+
 TEST(PlantState, HandPoseInTheBaseFrameIgnoresWhereTheBaseStands) {
   Plant plant = Plant::load(kScene);
   const Isometry3d X_BR0 = plant.hand_pose_base(Hand::right);

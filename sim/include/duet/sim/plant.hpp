@@ -97,11 +97,15 @@ class Plant {
   const VectorXd& commanded_torques() const { return tau_cmd_; }
 
   // --- stepping ----------------------------------------------------------------------------------
-  // n MuJoCo steps (timestep from the model) with the T-N curve applied before each; checks MuJoCo's
+  // n MuJoCo steps of timestep() each with the T-N curve applied before each; checks MuJoCo's
   // warning counters after every one. Stops at the first problem and returns it.
   StepStatus step(int n_substeps = 1);
   double time() const { return data_->time; }
   double timestep() const { return model_->opt.timestep; }
+  // The physics step h (s): the model file's until set. A run sets h = Δt / substeps, so that one
+  // control period of the plant is one control period of the controller. Throws InputError unless
+  // 0 < h <= 0.1 s (MuJoCo clamps the soft constraints' time constants to 2h).
+  void set_timestep(double h);
 
   // --- state -------------------------------------------------------------------------------------
   void read_q(const JointSet& set, Eigen::Ref<VectorXd> q) const;
