@@ -31,33 +31,36 @@ Vector6d pose_error(const Isometry3d& X_des, const Isometry3d& X) {
   return e;
 }
 
-// (34)-(35) on the curve the QP plans with: the actuator's, shrunk by the headroom
-TorqueSpeedRows planning_curve(const RobotModel& model, const IKSettings& s) {
-  const double scale = 1.0 - s.tn_headroom;
-  return TorqueSpeedRows(scale * model.tau_max(), scale * model.qd_max(), VectorXd::Constant(model.nv(), s.tn_knee));
+// the built-in blocks, in row order, then the caller's
+ConstraintBlocks with_builtin_blocks(const RobotModel& model, const IKSettings& s, int frame_A, int frame_B,
+                                     ConstraintBlocks extra) {
+  ConstraintBlocks blocks;
+  blocks.push_back(std::make_unique<BimanualBand>(model, frame_A, frame_B));  // (21)-(25), blocks[0]
+  blocks.push_back(std::make_unique<TorqueSpeedBlock>(model, s));             // (34)-(35)
+  blocks.push_back(std::make_unique<JointLimitBlock>(model));                 // (32)-(33)
+  for (auto& b : extra) blocks.push_back(std::move(b));
+  return blocks;
 }
 
 }  // namespace
 
-BimanualIK::BimanualIK(const RobotModel& model, const IKSettings& settings)
+BimanualIK::BimanualIK(const RobotModel& model, const IKSettings& settings, ConstraintBlocks blocks)
     : model_(model),
       settings_(settings),
       n_(model.nv()),
       frame_A_(model.frame_id(settings.frame_primary)),
       frame_B_(model.frame_id(settings.frame_secondary)),
       data_(model),
-      scratch_(model),
       kin_(model, frame_A_, frame_B_),
-      kin_scratch_(model, frame_A_, frame_B_),
-      q_scratch_(VectorXd::Zero(model.nv())),
-      joint_limits_(model.q_low(), model.q_high()),
-      torque_speed_(planning_curve(model, settings)),
-      bimanual_rows_(model.nv()),
-      problem_(model.nv(), 6 + model.nv()),
-      relaxed_(model.nv() + 6, 6 + model.nv()),
-      solver_(model.nv(), 6 + model.nv()),
-      relaxed_solver_(model.nv() + 6, 6 + model.nv()) {
+      blocks_(with_builtin_blocks(model, settings, frame_A_, frame_B_, std::move(blocks))),
+      band_(static_cast<BimanualBand*>(blocks_[0].get())),
+      layout_(blocks_, model.nv()) {
   validate(settings_);
+  const int m = layout_.rows(), ns = layout_.slack_columns();
+  problem_.resize(n_, m);
+  relaxed_.resize(n_ + ns, m);
+  solver_.resize(n_, m);
+  relaxed_solver_.resize(n_ + ns, m);
   spring_ramp_.set_duration(settings_.spring_ramp);
   spring_ramp_.reset(settings_.spring_f);  // the initial state: no ramp
   J_.setZero(12, n_);
@@ -69,9 +72,11 @@ BimanualIK::BimanualIK(const RobotModel& model, const IKSettings& settings)
   qd_ref_.setZero(n_);
   qdd_ref_.setZero(n_);
   q_home_.setZero(n_);
-  // the relaxed problem's constant parts: slack columns I on the bimanual rows, free slack bounds
+  // the relaxed problem's constant parts: slack columns I on the relaxable rows, free slack bounds
   relaxed_.C.setZero();
-  relaxed_.C.block(0, n_, 6, 6).setIdentity();
+  for (const BlockPlace& p : layout_.places()) {
+    if (p.slack >= 0) relaxed_.C.block(p.offset, n_ + p.slack, p.size, p.size).setIdentity();
+  }
   apply_settings();
   // a valid state before the first reset(): mid-range of the joint limits
   reset(0.5 * (model.q_low() + model.q_high()));
@@ -106,44 +111,31 @@ void BimanualIK::validate(const IKSettings& s) const {
 
 void BimanualIK::apply_settings() {
   const IKSettings& s = settings_;
-  joint_limits_.omega_n = s.joint_omega_n;
-  joint_limits_.xi = s.joint_xi;
-  joint_limits_.lookahead = s.lookahead;
-  joint_limits_.dt = s.dt;
-  joint_limits_.qdd_max = s.qdd_max;
-  torque_speed_.include_h = s.torque_include_h;
-  bimanual_rows_.omega_n = s.omega_n;
-  bimanual_rows_.xi = s.xi;
-  bimanual_rows_.delta_d = s.delta_d;
+  for (auto& b : blocks_) b->configure(s);
   set_band_spring();
-  bimanual_rows_.spring_k = s.spring_k;
-  bimanual_rows_.lookahead = s.lookahead;
-  bimanual_rows_.dt = s.dt;
-  bimanual_rows_.margin = s.band_margin;
   kin_.exact_orientation_map = s.exact_orientation_map;
-  kin_scratch_.exact_orientation_map = s.exact_orientation_map;
   solver_.settings = s.qp;
   relaxed_solver_.settings = s.qp;
   relaxed_.H.setZero();
-  relaxed_.H.block(n_, n_, 6, 6).diagonal().setConstant(s.slack_weight);
+  const int ns = layout_.slack_columns();
+  relaxed_.H.block(n_, n_, ns, ns).diagonal().setConstant(s.slack_weight);
   relaxed_.g.setZero();
   if (s.relative_target) {
     T_AB_ = *s.relative_target;
     have_T_ = true;
   }
   kin_.set_R_star(T_AB_.linear());
-  kin_scratch_.set_R_star(T_AB_.linear());
-  bimanual_rows_.d_star.head<3>() = T_AB_.translation();
-  bimanual_rows_.d_star.tail<3>().setZero();
+  band_->set_R_star(T_AB_.linear());
+  BimanualRows& band = band_->rows();
+  band.d_star.head<3>() = T_AB_.translation();
+  band.d_star.tail<3>().setZero();
 }
 
 void BimanualIK::set_settings(const IKSettings& settings) {
   validate(settings);
-  const bool curve_changed = settings.tn_knee != settings_.tn_knee || settings.tn_headroom != settings_.tn_headroom;
   const bool was_engaged = spring_engaged();
   settings_ = settings;
   update_spring(was_engaged);
-  if (curve_changed) torque_speed_ = planning_curve(model_, settings);
   apply_settings();
   update_relative_pose();
 }
@@ -177,9 +169,10 @@ void BimanualIK::update_spring(bool was_engaged) {
 
 void BimanualIK::set_band_spring() {
   // (23)'s f and, while it ramps, its rates: the band (24)-(25) moves with them
-  bimanual_rows_.spring_f = spring_ramp_.value();
-  bimanual_rows_.spring_f_dot = spring_ramp_.rate();
-  bimanual_rows_.spring_f_ddot = spring_ramp_.accel();
+  BimanualRows& band = band_->rows();
+  band.spring_f = spring_ramp_.value();
+  band.spring_f_dot = spring_ramp_.rate();
+  band.spring_f_ddot = spring_ramp_.accel();
 }
 
 void BimanualIK::set_tolerance(const Vector6d& delta_d) {
@@ -292,47 +285,22 @@ void BimanualIK::build_objective(const HandTargets& desired) {
   problem_.g.noalias() -= WJ_.transpose() * rhs_;
 }
 
-void BimanualIK::build_constraints() {
-  const IKSettings& s = settings_;
-  // (32)-(33): joint limits as simple bounds
-  joint_limits_.compute(q_ref_, qd_ref_);
-  problem_.lb = joint_limits_.lower();
-  problem_.ub = joint_limits_.upper();
-
-  // (21)-(25): bimanual rows 0..5, `constrained` mode only
-  if (s.mode == Mode::Constrained) {
-    if (s.drift == DriftMethod::Numerical) {
-      // the drift by a central difference along q̇ replaces the analytic one
-      Vector6d rel_drift, drift;
-      relative_drift_numeric(model_, scratch_, kin_scratch_, q_ref_, qd_ref_, q_scratch_, rel_drift, drift);
-      bimanual_rows_.compute(kin_);
-      const Vector6d correction = kin_.drift() - drift;  // bounds were built with kin_.drift()
-      problem_.l.head<6>() = bimanual_rows_.lower() + correction;
-      problem_.u.head<6>() = bimanual_rows_.upper() + correction;
+void BimanualIK::build_constraints(CycleReport& r) {
+  // each block into its slice at the reference state: (21)-(25) rows, (34)-(35) rows, (32)-(33)
+  // bounds, then the caller's; an inactive block's slice free
+  const CycleState state{model_, data_, q_ref_, qd_ref_, kin_, settings_};
+  r.lookahead_conflicts = 0;
+  relaxable_active_ = false;
+  const std::vector<BlockPlace>& places = layout_.places();
+  for (size_t i = 0; i < places.size(); ++i) {
+    ConstraintBlock& block = *blocks_[i];
+    BlockSlice slice(problem_, places[i]);
+    if (block.active(state)) {
+      block.compute(state, slice, r);
+      relaxable_active_ = relaxable_active_ || places[i].slack >= 0;
     } else {
-      bimanual_rows_.compute(kin_);
-      problem_.l.head<6>() = bimanual_rows_.lower();
-      problem_.u.head<6>() = bimanual_rows_.upper();
+      slice.set_free();
     }
-    problem_.C.topRows<6>() = bimanual_rows_.A();
-  } else {
-    problem_.C.topRows<6>().setZero();
-    problem_.l.head<6>().setConstant(-qp::kInf);
-    problem_.u.head<6>().setConstant(qp::kInf);
-  }
-
-  // (34)-(35): T-N rows 6..6+n at the reference state
-  if (s.torque_speed) {
-    crba(model_, data_, q_ref_);
-    nonlinear_effects(model_, data_, q_ref_, qd_ref_);
-    torque_speed_.compute(data_.M, data_.h, qd_ref_);
-    problem_.C.bottomRows(n_) = torque_speed_.A();
-    problem_.l.tail(n_) = torque_speed_.lower();
-    problem_.u.tail(n_) = torque_speed_.upper();
-  } else {
-    problem_.C.bottomRows(n_).setZero();
-    problem_.l.tail(n_).setConstant(-qp::kInf);
-    problem_.u.tail(n_).setConstant(qp::kInf);
   }
 }
 
@@ -354,10 +322,9 @@ const CycleReport& BimanualIK::step(const HandTargets& desired) {
   CycleReport& r = begin_report();
 
   build_objective(desired);
-  build_constraints();
-  r.lookahead_conflicts = settings_.mode == Mode::Constrained ? bimanual_rows_.lookahead_conflicts() : 0;
+  build_constraints(r);
 
-  // solve; on failure the least-violation QP with slack s on the bimanual rows
+  // solve; on failure the least-violation QP with slack s on the relaxable rows
   const auto t_solve = Clock::now();
   const qp::Result& res = solver_.solve(problem_);
   r.status = res.status;
@@ -369,7 +336,7 @@ const CycleReport& BimanualIK::step(const HandTargets& desired) {
     r.active_rows = res.active_rows;
     r.active_bounds = res.active_bounds;
     have_qdd = true;
-  } else if (settings_.mode == Mode::Constrained) {
+  } else if (relaxable_active_) {
     relaxed_.H.topLeftCorner(n_, n_) = problem_.H;
     relaxed_.g.head(n_) = problem_.g;
     relaxed_.C.leftCols(n_) = problem_.C;
@@ -382,7 +349,7 @@ const CycleReport& BimanualIK::step(const HandTargets& desired) {
     r.iterations += rel.iterations;
     if (rel.status == qp::Status::Optimal && rel.x.allFinite()) {
       qdd_ref_ = rel.x.head(n_);
-      r.max_slack = rel.x.tail<6>().cwiseAbs().maxCoeff();
+      r.max_slack = rel.x.tail(layout_.slack_columns()).cwiseAbs().maxCoeff();
       r.outcome = CycleOutcome::Relaxed;
       r.active_rows = rel.active_rows;
       r.active_bounds = rel.active_bounds;

@@ -13,12 +13,15 @@
 //   minimize over q̈ ∈ Rⁿ   ‖J q̈ + J̇q̇ − ẍ_cmd,bi‖²_W1             (29), J = [J_A; J_B] 12×n
 //                          + ‖q̈ − q̈_ref,pre‖²_W2                  (30)
 //                          + ‖q̈ − q̈_posture‖²_W3                  (duet: null-space posture, W3 = 0 off)
-//   subject to  joint limits (32)-(33) (+ look-ahead)             as simple bounds on q̈
-//               τ_low(q̇) − h ≤ M q̈ ≤ τ_high(q̇) − h               (34)-(35)
+//   subject to  the constraint blocks (constraint_block.hpp, blocks.hpp), rows in this order:
 //               d-band damper (+ look-ahead) on G(X − Y) q̈       (21)-(25), `constrained` mode only
+//               τ_low(q̇) − h ≤ M q̈ ≤ τ_high(q̇) − h               (34)-(35)
+//               the blocks handed to the constructor, in their order
+//               and joint limits (32)-(33) (+ look-ahead)         as simple bounds on q̈
 //
-//   if infeasible: the same QP with slack s on the bimanual rows, ρ‖s‖² added (least violation);
-//   if that fails too: hold, q̈ = −hold_damping q̇_ref. The cycle never throws and never emits NaN.
+//   if infeasible: the same QP with slack s on the rows of the relaxable blocks (the bimanual
+//   band), ρ‖s‖² added (least violation); if that fails too, or no relaxable block is active: hold,
+//   q̈ = −hold_damping q̇_ref. The cycle never throws and never emits NaN.
 //
 //   integrate: q̇_ref += q̈Δt;  q_ref += q̇_ref,old Δt + ½q̈Δt²
 //
@@ -30,7 +33,8 @@
 #include <optional>
 #include <string>
 
-#include "duet/ik/constraints.hpp"
+#include "duet/ik/blocks.hpp"
+#include "duet/ik/constraint_block.hpp"
 #include "duet/ik/relative_pose.hpp"
 #include "duet/ik/spring_ramp.hpp"
 #include "duet/qp.hpp"
@@ -136,7 +140,9 @@ struct CycleReport {
 class BimanualIK {
  public:
   // Throws InputError for unknown frames or inconsistent settings. `model` must outlive the IK.
-  BimanualIK(const RobotModel& model, const IKSettings& settings);
+  // `blocks`: constraint blocks beyond the built-in ones, their rows after the T-N rows (bound
+  // blocks after the joint limits' bounds), in this order.
+  BimanualIK(const RobotModel& model, const IKSettings& settings, ConstraintBlocks blocks = {});
 
   // Reference = q0 at rest; q0 is also the posture of the null-space task. Captures T when the
   // settings give none.
@@ -163,8 +169,8 @@ class BimanualIK {
   const VectorXd& qdd_ref() const { return qdd_ref_; }  // the last q̈ (q̈_ref,pre of the next cycle)
   // the reference relative pose of the current q_ref (updated by step() after integrating)
   const Vector6d& d() const { return d_; }
-  Vector6d d_low() const { return bimanual_rows_.d_low(); }
-  Vector6d d_high() const { return bimanual_rows_.d_high(); }
+  Vector6d d_low() const { return band_->rows().d_low(); }
+  Vector6d d_high() const { return band_->rows().d_high(); }
   Vector6d margin() const;
   // the f used in (23) this cycle (settings().spring_f is the commanded one) and its rate ḟ
   const Vector6d& spring_force() const { return spring_ramp_.value(); }
@@ -177,6 +183,9 @@ class BimanualIK {
   // the secondary target the last cycle used
   const Isometry3d& X_des_secondary_used() const { return X_des_B_used_; }
   const qp::Problem& problem() const { return problem_; }  // the last QP (for --dump-qp)
+  // the constraint blocks, built-in ones first, and their places in problem() (same order)
+  const ConstraintBlocks& blocks() const { return blocks_; }
+  const BlockLayout& layout() const { return layout_; }
   const RobotModel& model() const { return model_; }
 
  private:
@@ -186,24 +195,24 @@ class BimanualIK {
   void integrate();             // one step of q̈_ref: q_ref, q̇_ref, then update_relative_pose()
   CycleReport& begin_report();  // report_ with the cycle's start: d, band, margin; counters zeroed
   void build_objective(const HandTargets& desired);
-  void build_constraints();
+  void build_constraints(CycleReport& r);  // every block into its slice; relaxable_active_
   bool finite_qdd() const;
   // the spring acts in constrained mode (the band about d*_spring) or with bimanual on ((27) via T)
   bool spring_engaged() const { return settings_.mode == Mode::Constrained || settings_.bimanual; }
   void update_spring(bool was_engaged);  // the ramp of f after a change of settings_
-  void set_band_spring();                // the ramp's f, ḟ, f̈ → bimanual_rows_
+  void set_band_spring();                // the ramp's f, ḟ, f̈ → the band's rows
 
   const RobotModel& model_;
   IKSettings settings_;
   int n_;
   int frame_A_, frame_B_;
   RobotData data_;
-  RobotData scratch_;  // numerical drift
-  RelativePoseKinematics kin_, kin_scratch_;
-  VectorXd q_scratch_;
-  JointLimitBounds joint_limits_;
-  TorqueSpeedRows torque_speed_;
-  BimanualRows bimanual_rows_;
+  RelativePoseKinematics kin_;
+  // the constraint blocks and their layout; band_ is blocks_[0], whose target the IK drives
+  ConstraintBlocks blocks_;
+  BimanualBand* band_ = nullptr;
+  BlockLayout layout_;
+  bool relaxable_active_ = false;  // this cycle
   SpringRamp spring_ramp_;  // f of (23)
   Isometry3d T_AB_ = Isometry3d::Identity();
   bool have_T_ = false;
@@ -220,7 +229,7 @@ class BimanualIK {
   Eigen::Matrix<double, 12, 1> rhs_, w1_;
   VectorXd qdd_posture_;
 
-  // QPs: rows [bimanual 6; T-N n]; the relaxed one has variables [q̈; s]
+  // QPs: rows as layout_ places them; the relaxed one has variables [q̈; s], s one per relaxable row
   qp::Problem problem_, relaxed_;
   qp::Solver solver_, relaxed_solver_;
   CycleReport report_;

@@ -1,8 +1,9 @@
 #pragma once
-// The IK's constraint blocks (paper Section II-B, IV-B). Each block is a small class that owns its
-// rows in preallocated storage; compute() fills them and they are read back by const reference
-// (TSID-like): `lower ≤ A x ≤ upper` for row blocks, `lower ≤ x ≤ upper` for the simple bounds.
-// The IK copies them into its qp::Problem. Nothing here allocates after construction.
+// The row builders of the IK's constraints (paper Section II-B, IV-B). Each is a small class that
+// owns its rows in preallocated storage; compute() fills them and they are read back by const
+// reference (TSID-like): `lower ≤ A x ≤ upper` for row blocks, `lower ≤ x ≤ upper` for the simple
+// bounds. blocks.hpp writes them into the IK's qp::Problem. Nothing here allocates after
+// construction.
 //
 //   second-order damper (5)-(6) on a scalar x with bounds [x_low, x_high]:
 //     ω_n²(x_low − x) − 2ξω_n ẋ ≤ ẍ ≤ ω_n²(x_high − x) − 2ξω_n ẋ

@@ -1,0 +1,103 @@
+#include "duet/ik/bimanual_ik.hpp"
+#include "duet/ik/blocks.hpp"
+
+namespace duet::ik {
+
+namespace {
+
+// the damper (5)-(6) and its discrete-time rows, on d (21)-(22) and on q (32)-(33)
+template <class Rows>
+void set_damper(Rows& rows, double omega_n, double xi, const IKSettings& s) {
+  rows.omega_n = omega_n;
+  rows.xi = xi;
+  rows.lookahead = s.lookahead;
+  rows.dt = s.dt;
+}
+
+}  // namespace
+
+// ---- bimanual (21)-(25) -------------------------------------------------------------------------
+
+BimanualBand::BimanualBand(const RobotModel& model, int frame_A, int frame_B)
+    : rows_(model.nv()), scratch_(model), kin_scratch_(model, frame_A, frame_B), q_scratch_(VectorXd::Zero(model.nv())) {}
+
+void BimanualBand::configure(const IKSettings& s) {
+  set_damper(rows_, s.omega_n, s.xi, s);  // Table II
+  rows_.delta_d = s.delta_d;              // the band (3)-(4)
+  rows_.spring_k = s.spring_k;            // (23)
+  rows_.margin = s.band_margin;
+  kin_scratch_.exact_orientation_map = s.exact_orientation_map;
+}
+
+bool BimanualBand::active(const CycleState& state) const { return state.settings.mode == Mode::Constrained; }
+
+void BimanualBand::compute(const CycleState& state, BlockSlice out, CycleReport& report) {
+  // (21)-(22): damper on d minus the drift, on the rows G(X − Y)
+  rows_.compute(state.kin);
+  if (state.settings.drift == DriftMethod::Numerical) {
+    // the drift by a central difference along q̇ replaces the analytic one the bounds were built with
+    Vector6d rel_drift, drift;
+    relative_drift_numeric(state.model, scratch_, kin_scratch_, state.q, state.qd, q_scratch_, rel_drift, drift);
+    const Vector6d correction = state.kin.drift() - drift;
+    out.lower().head<6>() = rows_.lower() + correction;
+    out.upper().head<6>() = rows_.upper() + correction;
+  } else {
+    out.lower().head<6>() = rows_.lower();
+    out.upper().head<6>() = rows_.upper();
+  }
+  out.C().topRows<6>() = rows_.A();
+  report.lookahead_conflicts += rows_.lookahead_conflicts();
+}
+
+// ---- T-N (34)-(35) ------------------------------------------------------------------------------
+
+namespace {
+
+// the curve the QP plans with: the actuator's, shrunk by the headroom
+TorqueSpeedRows planning_curve(const RobotModel& model, const IKSettings& s) {
+  const double scale = 1.0 - s.tn_headroom;
+  return TorqueSpeedRows(scale * model.tau_max(), scale * model.qd_max(), VectorXd::Constant(model.nv(), s.tn_knee));
+}
+
+}  // namespace
+
+TorqueSpeedBlock::TorqueSpeedBlock(const RobotModel& model, const IKSettings& s)
+    : model_(model), knee_(s.tn_knee), headroom_(s.tn_headroom), rows_(planning_curve(model, s)) {}
+
+void TorqueSpeedBlock::configure(const IKSettings& s) {
+  if (s.tn_knee != knee_ || s.tn_headroom != headroom_) {
+    rows_ = planning_curve(model_, s);
+    knee_ = s.tn_knee;
+    headroom_ = s.tn_headroom;
+  }
+  rows_.include_h = s.torque_include_h;
+}
+
+bool TorqueSpeedBlock::active(const CycleState& state) const { return state.settings.torque_speed; }
+
+void TorqueSpeedBlock::compute(const CycleState& state, BlockSlice out, CycleReport& /*report*/) {
+  // M, h at the reference state
+  crba(state.model, state.data, state.q);
+  nonlinear_effects(state.model, state.data, state.q, state.qd);
+  rows_.compute(state.data.M, state.data.h, state.qd);
+  out.C() = rows_.A();
+  out.lower() = rows_.lower();
+  out.upper() = rows_.upper();
+}
+
+// ---- joint limits (32)-(33) ---------------------------------------------------------------------
+
+JointLimitBlock::JointLimitBlock(const RobotModel& model) : bounds_(model.q_low(), model.q_high()) {}
+
+void JointLimitBlock::configure(const IKSettings& s) {
+  set_damper(bounds_, s.joint_omega_n, s.joint_xi, s);
+  bounds_.qdd_max = s.qdd_max;
+}
+
+void JointLimitBlock::compute(const CycleState& state, BlockSlice out, CycleReport& /*report*/) {
+  bounds_.compute(state.q, state.qd);
+  out.lower() = bounds_.lower();
+  out.upper() = bounds_.upper();
+}
+
+}  // namespace duet::ik
