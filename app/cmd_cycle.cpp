@@ -1,6 +1,6 @@
 // `duet bench cycle`: the time of one full control cycle (model update, QP build, solve,
 // integration, stabilizer) of the 19-DoF QP in `constrained` mode on a recorded trajectory
-// (duet/ik/cycle_workload.hpp). Goal: median ≤ 20 µs, p99 ≤ 50 µs. A reference measured in the same
+// (app/cycle_workload.hpp). Goal: median ≤ 20 µs, p99 ≤ 50 µs. A reference measured in the same
 // run, in alternating blocks (the model update alone: FK + crba + nle at the same states), shows how
 // much of the cycle the rigid-body algorithms take and makes machine noise visible.
 
@@ -15,7 +15,7 @@
 
 #include "build_info.hpp"
 #include "commands.hpp"
-#include "duet/ik/cycle_workload.hpp"
+#include "cycle_workload.hpp"
 #include "paths.hpp"
 #include "robot_setup.hpp"
 
@@ -46,7 +46,7 @@ void run_cycle_bench(const CycleBenchOptions& o) {
 
   ik::IKSettings settings;
   settings.mode = ik::Mode::Constrained;
-  ik::CycleWorkload work(model, q_home, settings);
+  CycleWorkload work(model, q_home, settings);
   RobotData ref_data(model);
   const int fA = model.frame_id("r_ee"), fB = model.frame_id("l_ee");
   Matrix6Xd J(6, model.nv());

@@ -1,10 +1,10 @@
 // One full control cycle (IK step + stabilizer) of the 19-DoF QP in `constrained` mode on the recorded
-// Table I trajectory (duet/ik/cycle_workload.hpp), next to its reference in the same binary: the model
+// Table I trajectory (app/cycle_workload.hpp), next to its reference in the same binary: the model
 // update alone (FK + 2 Jacobians + crba + nle). `duet bench cycle` prints median and p99.
 
 #include <benchmark/benchmark.h>
 
-#include "duet/ik/cycle_workload.hpp"
+#include "cycle_workload.hpp"
 #include "paths.hpp"
 #include "robot_setup.hpp"
 
@@ -27,7 +27,7 @@ const RobotModel& bench_model(VectorXd& q_home) {
 void BM_CycleConstrained(benchmark::State& state) {
   VectorXd q_home;
   const RobotModel& model = bench_model(q_home);
-  ik::CycleWorkload work(model, q_home, ik::IKSettings{});
+  app::CycleWorkload work(model, q_home, ik::IKSettings{});
   int k = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(work.cycle(k).iterations);

@@ -1,14 +1,14 @@
 #include <cmath>
 #include <numbers>
 
-#include "duet/ik/cycle_workload.hpp"
+#include "cycle_workload.hpp"
 #include "duet/so3.hpp"
 
-namespace duet::ik {
+namespace duet::app {
 
 CycleWorkload::CycleWorkload(const RobotModel& model, const Eigen::Ref<const VectorXd>& q_home,
-                             const IKSettings& settings, double duration)
-    : ik_(model, settings), stabilizer_(model, StabilizerGains::uniform(model.nv(), 60.0), settings.tn_knee),
+                             const ik::IKSettings& settings, double duration)
+    : ik_(model, settings), stabilizer_(model, ik::StabilizerGains::uniform(model.nv(), 60.0), settings.tn_knee),
       q_home_(q_home), q_meas_(q_home), qd_meas_(VectorXd::Zero(model.nv())), tau_(VectorXd::Zero(model.nv())) {
   ik_.reset(q_home_);
   const Isometry3d X_c = ik_.X_ref_primary();
@@ -27,7 +27,7 @@ CycleWorkload::CycleWorkload(const RobotModel& model, const Eigen::Ref<const Vec
       cs[i] = std::cos(w * t + phase[i]);
     }
     const Vector3d shape = s * sn, shape_dot = s_dot * sn + s * w * cs;
-    HandTargets& h = targets_[static_cast<size_t>(k)];
+    ik::HandTargets& h = targets_[static_cast<size_t>(k)];
     h.X_des_primary.translation() = X_c.translation() + a_p * shape;
     h.X_des_primary.linear() = so3::exp(a_o * shape) * X_c.linear();
     h.V_des_primary.head<3>() = a_p * shape_dot;
@@ -37,8 +37,8 @@ CycleWorkload::CycleWorkload(const RobotModel& model, const Eigen::Ref<const Vec
 
 void CycleWorkload::restart() { ik_.reset(q_home_); }
 
-const CycleReport& CycleWorkload::cycle(int k) {
-  const CycleReport& r = ik_.step(targets_[static_cast<size_t>(k)]);
+const ik::CycleReport& CycleWorkload::cycle(int k) {
+  const ik::CycleReport& r = ik_.step(targets_[static_cast<size_t>(k)]);
   // perfect tracking, measured with a fixed 1 mrad offset so that the stabilizer's feedback works
   q_meas_ = ik_.q_ref().array() + 1e-3;
   qd_meas_ = ik_.qd_ref();
@@ -46,4 +46,4 @@ const CycleReport& CycleWorkload::cycle(int k) {
   return r;
 }
 
-}  // namespace duet::ik
+}  // namespace duet::app
