@@ -23,8 +23,8 @@ option(DUET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(DUET_FUZZ "Build the libFuzzer targets fuzz_* (clang; tests/fuzz.cmake, docs/reliability.md)" OFF)
 # the machine that builds duet is the one that runs it (a robot's control computer, this testbed):
 # -march=native gives the QP and the controller AVX2 and FMA where the CPU has them (docs/qp.md,
-# "Speed"). OFF for a binary that runs on any x86-64. A public compile option of duet::core, so that
-# everything built against duet sees the same Eigen alignment.
+# "Speed"). OFF for a binary that runs on any x86-64. A compile option of duet's own build only; an
+# installed duet::core passes its users the Eigen alignment it was built with (core/CMakeLists.txt).
 option(DUET_NATIVE_ARCH "Compile for the building machine's CPU (-march=native)" ON)
 if(DUET_NATIVE_ARCH)
   include(CheckCXXCompilerFlag)
