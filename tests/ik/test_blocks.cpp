@@ -113,6 +113,46 @@ TEST(ConstraintBlocks, RelaxableBlockFromOutsideGetsItsSlackColumn) {
   EXPECT_NEAR(r.max_slack, 1e4 - ub, 1e-6 * 1e4);
 }
 
+// an inactive block (a toy row active in task mode only; the band outside `constrained` mode, T-N
+// switched off) has its slice written free: zero rows, −∞..∞
+class TaskModeRow final : public ConstraintBlock {
+ public:
+  std::string_view name() const override { return "task_mode_row"; }
+  int size() const override { return 1; }
+  bool active(const CycleState& state) const override { return state.settings.mode == Mode::Task; }
+  void compute(const CycleState&, BlockSlice out, CycleReport&) override {
+    out.C().setOnes();
+    out.lower()[0] = -1.0;
+    out.upper()[0] = 1.0;
+  }
+};
+
+TEST(ConstraintBlocks, InactiveBlocksAreWrittenFree) {
+  const RobotModel& m = duet_model();
+  const int n = m.nv();
+  IKSettings settings;
+  settings.torque_speed = false;
+  ConstraintBlocks blocks;
+  blocks.push_back(std::make_unique<TaskModeRow>());
+  BimanualIK ik(m, settings, std::move(blocks));
+  ik.reset(test::home_q());
+  auto is_free = [&](int first, int count) {
+    const qp::Problem& p = ik.problem();
+    return p.C.middleRows(first, count).isZero(0.0) && (p.l.segment(first, count).array() == -qp::kInf).all() &&
+           (p.u.segment(first, count).array() == qp::kInf).all();
+  };
+  ik.step(far_target(ik));  // constrained: the band written, T-N and the toy row free
+  EXPECT_FALSE(is_free(0, 6));
+  EXPECT_TRUE(is_free(6, n));
+  EXPECT_TRUE(is_free(6 + n, 1));
+  ik.set_mode(Mode::Task);
+  ik.step(far_target(ik));  // task: the band free, the toy row written
+  EXPECT_TRUE(is_free(0, 6));
+  EXPECT_TRUE(is_free(6, n));
+  EXPECT_FALSE(is_free(6 + n, 1));
+  EXPECT_EQ(ik.problem().l[6 + n], -1.0);
+}
+
 TEST(ConstraintBlocks, BoundBlocksPastTheLastVariableAreRefused) {
   class TooManyBounds final : public ConstraintBlock {
    public:
