@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "duet/error.hpp"
 #include "duet/ik/bimanual_ik.hpp"
@@ -31,13 +32,10 @@ Vector6d pose_error(const Isometry3d& X_des, const Isometry3d& X) {
   return e;
 }
 
-// the built-in blocks, in row order, then the caller's
+// the built-in blocks (blocks.hpp), then the caller's
 ConstraintBlocks with_builtin_blocks(const RobotModel& model, const IKSettings& s, int frame_A, int frame_B,
                                      ConstraintBlocks extra) {
-  ConstraintBlocks blocks;
-  blocks.push_back(std::make_unique<BimanualBand>(model, frame_A, frame_B));  // (21)-(25), blocks[0]
-  blocks.push_back(std::make_unique<TorqueSpeedBlock>(model, s));             // (34)-(35)
-  blocks.push_back(std::make_unique<JointLimitBlock>(model));                 // (32)-(33)
+  ConstraintBlocks blocks = builtin_blocks(model, s, frame_A, frame_B);
   for (auto& b : extra) blocks.push_back(std::move(b));
   return blocks;
 }
@@ -53,9 +51,10 @@ BimanualIK::BimanualIK(const RobotModel& model, const IKSettings& settings, Cons
       data_(model),
       kin_(model, frame_A_, frame_B_),
       blocks_(with_builtin_blocks(model, settings, frame_A_, frame_B_, std::move(blocks))),
-      band_(static_cast<BimanualBand*>(blocks_[0].get())),
+      band_(dynamic_cast<BimanualBand*>(blocks_.front().get())),
       layout_(blocks_, model.nv()) {
   validate(settings_);
+  if (band_ == nullptr) throw std::logic_error("builtin_blocks(): the bimanual band must be the first block");
   const int m = layout_.rows(), ns = layout_.slack_columns();
   problem_.resize(n_, m);
   relaxed_.resize(n_ + ns, m);
@@ -349,7 +348,8 @@ const CycleReport& BimanualIK::step(const HandTargets& desired) {
     r.iterations += rel.iterations;
     if (rel.status == qp::Status::Optimal && rel.x.allFinite()) {
       qdd_ref_ = rel.x.head(n_);
-      r.max_slack = rel.x.tail(layout_.slack_columns()).cwiseAbs().maxCoeff();
+      r.max_slack = 0.0;  // ‖s‖∞ (a scalar loop: GCC 12 warns on Eigen's AVX-512 max over a dynamic tail)
+      for (Eigen::Index i = n_; i < rel.x.size(); ++i) r.max_slack = std::max(r.max_slack, std::abs(rel.x[i]));
       r.outcome = CycleOutcome::Relaxed;
       r.active_rows = rel.active_rows;
       r.active_bounds = rel.active_bounds;

@@ -1,3 +1,5 @@
+#include <memory>
+
 #include "duet/ik/bimanual_ik.hpp"
 #include "duet/ik/blocks.hpp"
 
@@ -83,6 +85,16 @@ void TorqueSpeedBlock::compute(const CycleState& state, BlockSlice out, CycleRep
   out.C() = rows_.A();
   out.lower() = rows_.lower();
   out.upper() = rows_.upper();
+}
+
+// ---- the built-in list --------------------------------------------------------------------------
+
+ConstraintBlocks builtin_blocks(const RobotModel& model, const IKSettings& s, int frame_A, int frame_B) {
+  ConstraintBlocks blocks;
+  blocks.push_back(std::make_unique<BimanualBand>(model, frame_A, frame_B));  // (21)-(25), rows 0-5
+  blocks.push_back(std::make_unique<TorqueSpeedBlock>(model, s));             // (34)-(35), rows 6-(5 + n)
+  blocks.push_back(std::make_unique<JointLimitBlock>(model));                 // (32)-(33), bounds 0-(n − 1)
+  return blocks;
 }
 
 // ---- joint limits (32)-(33) ---------------------------------------------------------------------

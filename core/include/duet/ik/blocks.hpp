@@ -67,4 +67,8 @@ class JointLimitBlock final : public ConstraintBlock {
   JointLimitBounds bounds_;
 };
 
+// The built-in blocks in their row order, the band first (BimanualIK drives its target); a new
+// built-in block is one line in this list (core/src/ik_blocks.cpp).
+ConstraintBlocks builtin_blocks(const RobotModel& model, const IKSettings& s, int frame_A, int frame_B);
+
 }  // namespace duet::ik

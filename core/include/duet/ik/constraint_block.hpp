@@ -11,8 +11,9 @@
 //                allocates nothing
 //   relaxable()  whether the least-violation QP may give its rows a slack column s (ρ‖s‖²)
 //
-// A new block is one class (one new file) handed to BimanualIK's constructor, or added to the
-// built-in list there; the IK's cycle loops over the layout and never names a block.
+// A new block is one class (one new file) and one registration: handed to BimanualIK's constructor,
+// or one line in builtin_blocks() (core/src/ik_blocks.cpp). The IK's cycle loops over the layout
+// and names no block.
 
 #include <memory>
 #include <string_view>
