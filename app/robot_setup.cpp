@@ -28,6 +28,7 @@ std::map<std::string, double> read_home_pose(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path, "", "no such file (home pose)");
   if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "not a file (home pose: a YAML map of joint name -> value)");
   const std::string text = read_text(path, "cannot read the file (home pose)");
+  refuse_anchors(text, path);
   YAML::Node root;
   try {
     root = YAML::Load(text);

@@ -1,10 +1,13 @@
 #include "yaml_reader.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <set>
 #include <sstream>
+
+#include <yaml-cpp/eventhandler.h>
 
 #include "paths.hpp"
 
@@ -57,7 +60,116 @@ std::size_t closing_quote(const std::string& text, std::size_t open) {
   return std::string::npos;
 }
 
+// The yaml-cpp events of a document, with the key path of each: stops the parse at the first anchor
+// or alias (Stop). A collection used as a map key is labelled "?".
+class AnchorFinder final : public YAML::EventHandler {
+ public:
+  struct Stop {
+    YAML::Mark mark;
+    std::string path;
+    std::string name;  // "&a" or "*a"
+  };
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override { placed(); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { throw Stop{m, path(), "*"}; }
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string& value) override {
+    if (at_key()) {
+      frames_.back().key = value;
+      frames_.back().key_next = false;
+    } else {
+      placed();
+    }
+  }
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    open(false);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    open(true);
+  }
+  void OnMapEnd() override { close(); }
+  void OnAnchor(const YAML::Mark& m, const std::string& name) override { throw Stop{m, path(), "&" + name}; }
+
+  // the dotted key path of the node being read (list elements by index)
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : frames_) {
+      if (f.map && f.key_next) break;
+      p += (p.empty() ? "" : ".") + (f.map ? f.key : std::to_string(f.index));
+    }
+    return p;
+  }
+
+ private:
+  struct Frame {
+    bool map = false;
+    bool as_key = false;   // this collection is a key of the map around it
+    bool key_next = true;  // (a map) the next node is a key
+    std::string key;       // (a map) the key of the value being read
+    std::size_t index = 0; // (a list) the index of the element being read
+  };
+  bool at_key() const { return !frames_.empty() && frames_.back().map && frames_.back().key_next; }
+  // a value is complete in the innermost collection: a map expects a key next, a list its next element
+  void placed() {
+    if (frames_.empty()) return;
+    Frame& f = frames_.back();
+    if (f.map) f.key_next = true;
+    else ++f.index;
+  }
+  void open(bool map) {
+    Frame f;
+    f.map = map;
+    if (at_key()) {
+      frames_.back().key = "?";
+      frames_.back().key_next = false;
+      f.as_key = true;
+    }
+    frames_.push_back(f);
+  }
+  void close() {
+    const bool as_key = frames_.back().as_key;
+    frames_.pop_back();
+    if (!as_key) placed();
+  }
+  std::vector<Frame> frames_;
+};
+
+// the name of the anchor or alias whose & or * is at text[at]: up to a blank or a flow indicator
+std::string anchor_name_at(const std::string& text, std::size_t at) {
+  std::size_t end = at + 1;
+  while (end < text.size() && std::string(" \t\r\n,[]{}").find(text[end]) == std::string::npos) ++end;
+  return text.substr(at, end - at);
+}
+
 }  // namespace
+
+void refuse_anchors(const std::string& text, const std::string& file) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  AnchorFinder finder;
+  const auto refuse = [&](const YAML::Mark& m, const std::string& path, const std::string& name) {
+    const std::string kind = name[0] == '&' ? "anchor" : "alias";
+    throw InputError(at_mark(file, m), path,
+                     "YAML " + kind + " '" + name + "': anchors and aliases are not accepted (write each value out)");
+  };
+  // yaml-cpp's marks are byte offsets after a UTF-8 byte-order mark
+  const std::size_t bom = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
+  try {
+    parser.HandleNextDocument(finder);
+  } catch (const AnchorFinder::Stop& stop) {
+    std::string name = stop.name;
+    const std::size_t at = bom + static_cast<std::size_t>(std::max(stop.mark.pos, 0));
+    if (name == "*" && at < text.size() && text[at] == '*') name = anchor_name_at(text, at);
+    refuse(stop.mark, stop.path, name);
+  } catch (const YAML::ParserException& e) {
+    // an alias of no anchor is one too; any other bad YAML is reported by YAML::Load, which follows
+    const std::size_t at = bom + static_cast<std::size_t>(std::max(e.mark.pos, 0));
+    if (e.msg == YAML::ErrorMsg::UNKNOWN_ANCHOR)
+      refuse(e.mark, finder.path(), at < text.size() && text[at] == '*' ? anchor_name_at(text, at) : "*");
+  }
+}
 
 std::optional<UnclosedQuote> find_unclosed_quote(const YAML::Node& root, const std::string& text) {
   // yaml-cpp's marks are byte offsets after a UTF-8 byte-order mark
@@ -111,6 +223,7 @@ YamlReader YamlReader::from_file(const std::string& path) {
 YamlReader YamlReader::from_string(const std::string& text, const std::string& name) {
   YamlReader r;
   r.file_ = name;
+  refuse_anchors(text, name);
   try {
     r.root_ = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
@@ -135,6 +248,11 @@ void YamlReader::apply_override(const std::string& assignment) {
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   YAML::Node value;
+  try {
+    refuse_anchors(text, where);
+  } catch (const InputError& e) {
+    throw InputError(where, key, "VALUE holds a YAML anchor or alias: they are not accepted (write each value out)");
+  }
   try {
     value = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
@@ -193,17 +311,20 @@ void YamlReader::fail(const YAML::Node& node, const std::string& path, const std
 
 void YamlReader::check_map(const YAML::Node& node, const std::string& path,
                            std::initializer_list<const char*> allowed) const {
+  check_map(node, path, std::vector<std::string>(allowed.begin(), allowed.end()));
+}
+
+void YamlReader::check_map(const YAML::Node& node, const std::string& path,
+                           const std::vector<std::string>& allowed) const {
   if (!node.IsMap()) fail(node, path, "expected a map of keys");
   std::set<std::string> seen;
   for (const auto& kv : node) {
     if (!kv.first.IsScalar()) fail(kv.first, path, "a key must be a plain name, not a list or a map");
     const std::string k = kv.first.Scalar();
     const std::string full = join(path, k);
-    bool ok = false;
-    for (const char* a : allowed) ok = ok || k == a;
-    if (!ok) {
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
       std::string list;
-      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
       throw InputError(where(kv.first, full), full, "unknown key (expected one of: " + list + ")");
     }
     if (!seen.insert(k).second) throw InputError(where(kv.first, full), full, "duplicate key");

@@ -32,6 +32,12 @@ std::optional<UnclosedQuote> find_unclosed_quote(const YAML::Node& root, const s
 // parsed from `text`, the contents of `file`
 void check_quotes_closed(const YAML::Node& root, const std::string& text, const std::string& file);
 
+// Throws InputError at the first anchor (`&name`) or alias (`*name`) of `text`, the contents of
+// `file`, naming its key: duet's YAML files have no use for them, and nested aliases expand
+// exponentially (nine levels of nine make a 300-byte file of 387 million values when walked).
+// It runs yaml-cpp's parser on the events alone, before any node graph is built or walked.
+void refuse_anchors(const std::string& text, const std::string& file);
+
 // "file:line:column" of a yaml-cpp mark (lines and columns counted from 1); "file" for a null mark
 std::string at_mark(const std::string& file, const YAML::Mark& m);
 
@@ -55,6 +61,7 @@ class YamlReader {
 
   // A map node: checks that every key is in `allowed` and appears once.
   void check_map(const YAML::Node& node, const std::string& path, std::initializer_list<const char*> allowed) const;
+  void check_map(const YAML::Node& node, const std::string& path, const std::vector<std::string>& allowed) const;
 
   // Typed reads of child `key` of map `parent` at `path`. The optional versions return nullopt when
   // the key is absent; the others use `fallback`.

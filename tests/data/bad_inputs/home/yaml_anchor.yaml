@@ -1,0 +1,2 @@
+torso_yaw: &zero 0
+torso_pitch: *zero

@@ -1,0 +1,3 @@
+duration: 5
+ik:
+  gains: {K: 400, D: *damping}
