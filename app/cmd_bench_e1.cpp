@@ -55,7 +55,7 @@ void add_bench_e1_commands(Commands& c) {
     const nlohmann::json out{{"scenario", s.name},
                              {"duration_s", s.duration},
                              {"timestep_s", m.opt.timestep},
-                             {"control_dt_s", s.dt},
+                             {"control_dt_s", s.ik.dt},
                              {"bare_mujoco_realtime_factor", bare_rtf},
                              {"closed_loop_realtime_factor", loop_rtf},
                              {"ratio", loop_rtf / bare_rtf},

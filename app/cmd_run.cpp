@@ -1,4 +1,4 @@
-// duet run SCENARIO, duet validate FILE...
+// duet run SCENARIO, duet validate FILE... (or --keys-markdown)
 
 #include <cstdio>
 
@@ -6,6 +6,7 @@
 #include "duet/error.hpp"
 #include "run.hpp"
 #include "scenario.hpp"
+#include "settings_table.hpp"
 
 namespace duet::app {
 
@@ -13,7 +14,7 @@ void add_run_commands(Commands& c) {
   struct Args {
     std::string scenario, out;
     std::vector<std::string> sets;
-    bool quiet = false, no_timing = false;
+    bool quiet = false, no_timing = false, keys_markdown = false;
     std::vector<std::string> files;
     RenderSettings render;
     std::vector<double> at;
@@ -86,9 +87,17 @@ void add_run_commands(Commands& c) {
   });
 
   CLI::App* validate = c.root.add_subcommand("validate", "Check scenario files without running them");
-  validate->add_option("files", args->files, "Scenario files")->required();
+  validate->add_option("files", args->files, "Scenario files");
   validate->add_option("--set", args->sets, "Override a scenario key: KEY=VALUE");
+  validate->add_flag("--keys-markdown", args->keys_markdown,
+                     "Print the reference of the settings keys (the table of docs/scenarios.md) and exit");
   validate->callback([args, &c] {
+    if (args->keys_markdown) {
+      std::fputs(settings_markdown().c_str(), stdout);
+      c.exit_code = kExitOk;
+      return;
+    }
+    if (args->files.empty()) throw CLI::RequiredError("files");
     int bad = 0;
     for (const std::string& f : args->files) {
       try {

@@ -142,44 +142,12 @@ void write_text(const fs::path& path, const std::string& text) {
   if (!out) throw RuntimeFailure("cannot write " + path.string());
 }
 
-ik::IKSettings ik_settings(const Scenario& s) {
-  ik::IKSettings st;
-  st.dt = s.dt;
-  st.mode = s.mode == "task" ? ik::Mode::Task : ik::Mode::Constrained;
-  st.bimanual = s.bimanual;
-  st.K = s.K;
-  st.D = s.D;
-  st.W1_primary = s.W1;
-  st.W1_secondary = s.W1;
-  st.W2 = s.W2;
-  st.W3 = s.W3;
-  st.omega_n = s.omega_n;
-  st.xi = s.xi;
-  st.delta_d << s.tolerance_position, s.tolerance_orientation;
-  st.spring_f = s.spring_force;
-  st.spring_k = s.spring_stiffness;
-  st.spring_ramp = s.spring_ramp;
-  if (s.relative_target) {
-    Isometry3d T = Isometry3d::Identity();
-    T.translation() = s.relative_target->head<3>();
-    T.linear() = so3::exp(s.relative_target->tail<3>());
-    st.relative_target = T;
-  }
-  st.exact_orientation_map = s.exact_orientation_map;
-  st.drift = s.drift == "numerical" ? ik::DriftMethod::Numerical : ik::DriftMethod::Analytic;
-  st.lookahead = s.lookahead;
-  st.torque_speed = s.torque_speed;
-  st.torque_include_h = s.torque_include_bias;
-  st.tn_headroom = s.torque_headroom;
-  return st;
-}
-
 }  // namespace
 
 RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   // ---- set-up: everything that can be wrong with the input fails here, before the output folder
   RobotSetup robot = RobotSetup::load(s.urdf, s.mjcf, s.home);
-  ik::BimanualIK ik(robot.model, ik_settings(s));
+  ik::BimanualIK ik(robot.model, s.ik);
   ik.reset(robot.q_home_qp);
   ik::InverseDynamicsStabilizer stabilizer(robot.model, ik::StabilizerGains::uniform(robot.model.nv(), s.stabilizer_omega));
   const int n = robot.model.nv();
@@ -269,7 +237,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
 
   // ---- faults (docs/faults.md): the sensor path, weaker actuators, pushes; counters
   const FaultSpec& faults = s.faults;
-  SensorChannel sensors(faults, robot.qp_joints, s.seed, s.dt);
+  SensorChannel sensors(faults, robot.qp_joints, s.seed, s.ik.dt);
   ActuatorFaults actuators(faults, robot.qp_joints, robot.model.tau_max(), robot.model.qd_max(), ik.settings().tn_knee);
   PushFaults pushes(faults, robot.plant);
   PushMonitor push_monitor(faults);
@@ -287,7 +255,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   const auto enter_phase = [&](std::size_t i) {
     const PhaseSpec& ph = s.phases[i];
     if (ph.bimanual) ik.set_bimanual(*ph.bimanual);
-    if (ph.mode) ik.set_mode(*ph.mode == "task" ? ik::Mode::Task : ik::Mode::Constrained);
+    if (ph.mode) ik.set_mode(*ph.mode);
     if (ph.spring_force) ik.set_spring(*ph.spring_force, ik.settings().spring_k);
     if (ph.capture_relative_target) ik.capture_relative_target();
     if (object && ph.grasp) object->set_grasp(robot.plant, *ph.grasp);
@@ -352,13 +320,13 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   const bool progress = !opt.quiet && isatty(STDERR_FILENO);
   const auto wall_start = std::chrono::steady_clock::now();
   auto last_progress = wall_start;
-  const auto total_cycles = static_cast<std::int64_t>(std::llround(s.duration / s.dt));
+  const auto total_cycles = static_cast<std::int64_t>(std::llround(s.duration / s.ik.dt));
 
   render_due(0.0, Vector6d::Zero());
   for (std::int64_t k = 0; k < total_cycles; ++k) {
     if (g_signal) break;
     if (!stills.empty() && next_still == stills.size() && !rs.video && !rs.frames) break;  // all stills taken
-    const double t = static_cast<double>(k) * s.dt;
+    const double t = static_cast<double>(k) * s.ik.dt;
     while (!entered || (phase_index + 1 < s.phases.size() && t >= s.phases[phase_index + 1].start - 1e-12)) {
       if (entered) ++phase_index;
       entered = true;
@@ -381,7 +349,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
 
     // a skipped cycle: no controller at all, the plant keeps the last torque (zero-order hold)
     bool skipped = false;
-    for (const SkippedCycles& w : faults.skips) skipped = skipped || in_window(w.start, w.cycles, k, s.dt);
+    for (const SkippedCycles& w : faults.skips) skipped = skipped || in_window(w.start, w.cycles, k, s.ik.dt);
     unsigned fault = skipped ? kFaultSkipped : 0u;
     Reaction reaction = Reaction::none;
     if (!skipped) {
@@ -434,7 +402,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     }
 
     if (object) {
-      object->update(robot.plant, t + s.dt);
+      object->update(robot.plant, t + s.ik.dt);
       if (s.phases[phase_index].measure) {
         const double f = object->figures().force;
         object_force.add(f);
@@ -476,14 +444,14 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     const VectorXd& qh = robot.model.q_high();
     max_q_violation_ref = std::max({max_q_violation_ref, (ql - ik.q_ref()).maxCoeff(), (ik.q_ref() - qh).maxCoeff()});
     max_q_violation_plant = std::max({max_q_violation_plant, (ql - q_true).maxCoeff(), (q_true - qh).maxCoeff()});
-    push_monitor.sample(t + s.dt, (X_A.translation() - ik.X_ref_primary().translation()).norm(),
+    push_monitor.sample(t + s.ik.dt, (X_A.translation() - ik.X_ref_primary().translation()).norm(),
                         (X_B.translation() - ik.X_ref_secondary().translation()).norm());
     ++cycles;
 
-    render_due(t + s.dt, err_ref);
+    render_due(t + s.ik.dt, err_ref);
 
     if (k % s.log_every == 0) {
-      log.value(t + s.dt);
+      log.value(t + s.ik.dt);
       log.value(static_cast<int>(phase_index));
       const auto pose6 = [&](const Isometry3d& X) {
         log.values(X.translation());
@@ -555,10 +523,10 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   }
 
   // ---- summary
-  const double simulated = static_cast<double>(cycles) * s.dt;
+  const double simulated = static_cast<double>(cycles) * s.ik.dt;
   json& sm = result.summary;
   sm["scenario"] = s.name;
-  sm["mode"] = s.mode;  // the scenario's ik.mode (phases may switch it for a while, e.g. to release)
+  sm["mode"] = std::string(ik::to_string(s.ik.mode));  // the scenario's ik.mode (phases may switch it for a while, e.g. to release)
   sm["duration_s"] = simulated;
   sm["cycles"] = cycles;
   sm["wall_s"] = wall_s;

@@ -5,6 +5,7 @@
 #include "paths.hpp"
 #include "robot_setup.hpp"
 #include "run.hpp"
+#include "settings_table.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -159,6 +160,32 @@ Expectation read_expectation(const YamlReader& r, const YAML::Node& n, const std
   return e;
 }
 
+// seconds in a message: as short as the value allows (3, 0.25, 2.0000001)
+std::string seconds(double t) {
+  std::ostringstream s;
+  s.precision(10);
+  s << t;
+  return s.str();
+}
+
+// A phase that is not the last ends at `end`: before the scenario's duration, leaving the phases
+// after it time. Times within kTimeTol of each other are the same time (sums of durations carry
+// rounding: 0.1 + 0.2 is 0.30000000000000004).
+constexpr double kTimeTol = 1e-9;  // s
+void check_phase_end(const YamlReader& r, const YAML::Node& phase, const std::string& path, double end,
+                     double duration, const YAML::Node& last, std::size_t last_index) {
+  if (end > duration + kTimeTol)
+    r.fail(phase["duration"], path + ".duration",
+           "phases end at " + seconds(end) + " s, past the scenario's duration " + seconds(duration) + " s");
+  if (end >= duration - kTimeTol) {
+    const std::string name = last.IsMap() && last["name"] && last["name"].IsScalar() ? last["name"].Scalar()
+                                                                                     : "phase" + std::to_string(last_index);
+    r.fail(phase["duration"], path + ".duration",
+           "phases end at " + seconds(end) + " s, the scenario's duration: the last phase ('" + name +
+               "') would get no time");
+  }
+}
+
 void emit_vec(YAML::Emitter& out, const Eigen::Ref<const VectorXd>& v, double scale = 1.0) {
   out << YAML::Flow << YAML::BeginSeq;
   for (Eigen::Index i = 0; i < v.size(); ++i) out << v[i] * scale;
@@ -224,86 +251,10 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   const YAML::Node& root = r.root();
   const std::filesystem::path base_dir = std::filesystem::absolute(path).parent_path();
 
-  r.check_map(root, "", {"name", "description", "seed", "duration", "model", "control", "ik", "stabilizer",
-                         "trajectory", "phases", "object", "faults", "log", "expect"});
   Scenario s;
   s.file = path;
-  s.name = r.string(root, "", "name", std::filesystem::path(path).stem().string());
-  s.description = r.string(root, "", "description", "");
-  s.seed = static_cast<std::uint64_t>(r.number(root, "", "seed", 1.0, 0.0, 4294967295.0));
-  s.duration = r.number(root, "", "duration", 10.0, 1e-3, 1e6);
-
-  if (const YAML::Node m = root["model"]) {
-    r.check_map(m, "model", {"mjcf", "urdf", "home"});
-    s.mjcf = r.string(m, "model", "mjcf", s.mjcf);
-    s.urdf = r.string(m, "model", "urdf", s.urdf);
-    s.home = r.string(m, "model", "home", s.home);
-    for (const char* key : {"mjcf", "urdf", "home"})
-      if (m[key] && !std::filesystem::exists(data_path(r.string(m, "model", key, ""))))
-        r.fail(m[key], std::string("model.") + key, "no such file: " + r.string(m, "model", key, ""));
-  }
-  if (const YAML::Node c = root["control"]) {
-    r.check_map(c, "control", {"dt", "substeps"});
-    s.dt = r.number(c, "control", "dt", s.dt, 1e-4, 0.02);
-    s.substeps = r.integer(c, "control", "substeps", s.substeps, 1, 100);
-  }
-
-  if (const YAML::Node ik = root["ik"]) {
-    r.check_map(ik, "ik", {"mode", "bimanual", "relative_target", "tolerance", "damper", "gains", "weights", "spring",
-                           "torque_speed", "lookahead", "drift", "exact_orientation_map"});
-    s.mode = r.choice(ik, "ik", "mode", s.mode, {"task", "constrained"});
-    s.bimanual = r.boolean(ik, "ik", "bimanual", s.bimanual);
-    if (const YAML::Node t = ik["relative_target"]) {
-      if (!(t.IsScalar() && t.Scalar() == "home")) {
-        r.check_map(t, "ik.relative_target", {"position", "orientation_deg"});
-        Vector6d d;
-        d.head<3>() = r.vector<3>(t, "ik.relative_target", "position", Vector3d::Zero(), -2.0, 2.0);
-        d.tail<3>() = r.vector<3>(t, "ik.relative_target", "orientation_deg", Vector3d::Zero(), -180.0, 180.0) * kDeg;
-        s.relative_target = d;
-      }
-    }
-    if (const YAML::Node t = ik["tolerance"]) {
-      r.check_map(t, "ik.tolerance", {"position", "orientation_deg"});
-      s.tolerance_position = r.vector<3>(t, "ik.tolerance", "position", s.tolerance_position, 1e-5, 1.0);
-      s.tolerance_orientation =
-          r.vector<3>(t, "ik.tolerance", "orientation_deg", s.tolerance_orientation / kDeg, 1e-3, 90.0) * kDeg;
-    }
-    if (const YAML::Node d = ik["damper"]) {
-      r.check_map(d, "ik.damper", {"omega_n", "xi"});
-      s.omega_n = r.number(d, "ik.damper", "omega_n", s.omega_n, 1e-3, 1e4);
-      s.xi = r.number(d, "ik.damper", "xi", s.xi, 1.0, 100.0);
-    }
-    if (const YAML::Node g = ik["gains"]) {
-      r.check_map(g, "ik.gains", {"K", "D"});
-      s.K = r.vector<6>(g, "ik.gains", "K", s.K, 0.0, 1e6);
-      s.D = r.vector<6>(g, "ik.gains", "D", s.D, 0.0, 1e4);
-    }
-    if (const YAML::Node w = ik["weights"]) {
-      r.check_map(w, "ik.weights", {"task", "smoothing", "posture"});
-      s.W1 = r.vector<6>(w, "ik.weights", "task", s.W1, 0.0, 1e6);
-      s.W2 = r.number(w, "ik.weights", "smoothing", s.W2, 0.0, 1e6);
-      s.W3 = r.number(w, "ik.weights", "posture", s.W3, 0.0, 1e6);
-    }
-    if (const YAML::Node sp = ik["spring"]) {
-      r.check_map(sp, "ik.spring", {"force", "stiffness", "ramp"});
-      s.spring_force = r.vector<6>(sp, "ik.spring", "force", s.spring_force, -1e4, 1e4);
-      s.spring_stiffness = r.vector<6>(sp, "ik.spring", "stiffness", s.spring_stiffness, 1e-6, 1e9);
-      s.spring_ramp = r.number(sp, "ik.spring", "ramp", s.spring_ramp, 0.0, 1e3);
-    }
-    if (const YAML::Node tn = ik["torque_speed"]) {
-      r.check_map(tn, "ik.torque_speed", {"enabled", "include_bias", "headroom"});
-      s.torque_speed = r.boolean(tn, "ik.torque_speed", "enabled", s.torque_speed);
-      s.torque_include_bias = r.boolean(tn, "ik.torque_speed", "include_bias", s.torque_include_bias);
-      s.torque_headroom = r.number(tn, "ik.torque_speed", "headroom", s.torque_headroom, 0.0, 0.9);
-    }
-    s.lookahead = r.boolean(ik, "ik", "lookahead", s.lookahead);
-    s.drift = r.choice(ik, "ik", "drift", s.drift, {"analytic", "numerical"});
-    s.exact_orientation_map = r.boolean(ik, "ik", "exact_orientation_map", s.exact_orientation_map);
-  }
-  if (const YAML::Node st = root["stabilizer"]) {
-    r.check_map(st, "stabilizer", {"omega"});
-    s.stabilizer_omega = r.number(st, "stabilizer", "omega", s.stabilizer_omega, 0.0, 1e3);
-  }
+  s.name = std::filesystem::path(path).stem().string();
+  read_settings(r, {"trajectory", "phases", "object", "faults", "expect"}, s);
 
   if (const YAML::Node t = root["trajectory"]) s.trajectory = read_generator(r, t, "trajectory", false, base_dir);
 
@@ -322,13 +273,11 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
       phase.duration = r.number(n, p, "duration", 0.0, 1e-3, 1e6);
       phase.start = start;
       start += phase.duration;
-      if (start >= s.duration && !last)
-        r.fail(n["duration"], p + ".duration",
-               "phases end at " + std::to_string(start) + " s, past the scenario's duration " + std::to_string(s.duration) + " s");
+      if (!last) check_phase_end(r, n, p, start, s.duration, ph[ph.size() - 1], ph.size() - 1);
       phase.primary = n["primary"] ? read_generator(r, n["primary"], p + ".primary", true, base_dir) : GeneratorSpec{};
       if (n["secondary"]) phase.secondary = read_generator(r, n["secondary"], p + ".secondary", true, base_dir);
       if (n["bimanual"]) phase.bimanual = r.boolean(n, p, "bimanual", true);
-      if (n["mode"]) phase.mode = r.choice(n, p, "mode", "", {"task", "constrained"});
+      if (n["mode"]) phase.mode = read_mode(r, n, p, "mode");
       phase.spring_force = r.vector<6>(n, p, "spring_force", -1e4, 1e4);
       phase.capture_relative_target = r.boolean(n, p, "capture_relative_target", false);
       if (n["grasp"]) phase.grasp = r.boolean(n, p, "grasp", true);
@@ -372,10 +321,6 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   }
   if (const YAML::Node f = root["faults"]) s.faults = read_faults(r, f, qp_joint_names(), s.duration);
 
-  if (const YAML::Node l = root["log"]) {
-    r.check_map(l, "log", {"every"});
-    s.log_every = r.integer(l, "log", "every", 1, 1, 1000000);
-  }
   if (const YAML::Node e = root["expect"]) {
     if (!e.IsSequence()) r.fail(e, "expect", "expected a list of 'METRIC OP VALUE' strings");
     for (std::size_t i = 0; i < e.size(); ++i) s.expect.push_back(read_expectation(r, e[i], "expect." + std::to_string(i)));
@@ -387,55 +332,7 @@ std::string Scenario::resolved_yaml() const {
   YAML::Emitter out;
   out.SetDoublePrecision(12);
   out << YAML::BeginMap;
-  out << YAML::Key << "name" << YAML::Value << name;
-  if (!description.empty()) out << YAML::Key << "description" << YAML::Value << description;
-  out << YAML::Key << "seed" << YAML::Value << seed;
-  out << YAML::Key << "duration" << YAML::Value << duration;
-  out << YAML::Key << "model" << YAML::Value << YAML::BeginMap << YAML::Key << "mjcf" << YAML::Value << mjcf
-      << YAML::Key << "urdf" << YAML::Value << urdf << YAML::Key << "home" << YAML::Value << home << YAML::EndMap;
-  out << YAML::Key << "control" << YAML::Value << YAML::BeginMap << YAML::Key << "dt" << YAML::Value << dt
-      << YAML::Key << "substeps" << YAML::Value << substeps << YAML::EndMap;
-  out << YAML::Key << "ik" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "mode" << YAML::Value << mode << YAML::Key << "bimanual" << YAML::Value << bimanual;
-  out << YAML::Key << "relative_target" << YAML::Value;
-  if (relative_target) {
-    out << YAML::BeginMap << YAML::Key << "position" << YAML::Value;
-    emit_vec(out, relative_target->head<3>());
-    out << YAML::Key << "orientation_deg" << YAML::Value;
-    emit_vec(out, relative_target->tail<3>(), 1.0 / kDeg);
-    out << YAML::EndMap;
-  } else {
-    out << "home";
-  }
-  out << YAML::Key << "tolerance" << YAML::Value << YAML::BeginMap << YAML::Key << "position" << YAML::Value;
-  emit_vec(out, tolerance_position);
-  out << YAML::Key << "orientation_deg" << YAML::Value;
-  emit_vec(out, tolerance_orientation, 1.0 / kDeg);
-  out << YAML::EndMap;
-  out << YAML::Key << "damper" << YAML::Value << YAML::BeginMap << YAML::Key << "omega_n" << YAML::Value << omega_n
-      << YAML::Key << "xi" << YAML::Value << xi << YAML::EndMap;
-  out << YAML::Key << "gains" << YAML::Value << YAML::BeginMap << YAML::Key << "K" << YAML::Value;
-  emit_vec(out, K);
-  out << YAML::Key << "D" << YAML::Value;
-  emit_vec(out, D);
-  out << YAML::EndMap;
-  out << YAML::Key << "weights" << YAML::Value << YAML::BeginMap << YAML::Key << "task" << YAML::Value;
-  emit_vec(out, W1);
-  out << YAML::Key << "smoothing" << YAML::Value << W2 << YAML::Key << "posture" << YAML::Value << W3 << YAML::EndMap;
-  out << YAML::Key << "spring" << YAML::Value << YAML::BeginMap << YAML::Key << "force" << YAML::Value;
-  emit_vec(out, spring_force);
-  out << YAML::Key << "stiffness" << YAML::Value;
-  emit_vec(out, spring_stiffness);
-  out << YAML::Key << "ramp" << YAML::Value << spring_ramp << YAML::EndMap;
-  out << YAML::Key << "torque_speed" << YAML::Value << YAML::BeginMap << YAML::Key << "enabled" << YAML::Value
-      << torque_speed << YAML::Key << "include_bias" << YAML::Value << torque_include_bias << YAML::Key << "headroom"
-      << YAML::Value << torque_headroom << YAML::EndMap;
-  out << YAML::Key << "lookahead" << YAML::Value << lookahead;
-  out << YAML::Key << "drift" << YAML::Value << drift;
-  out << YAML::Key << "exact_orientation_map" << YAML::Value << exact_orientation_map;
-  out << YAML::EndMap;
-  out << YAML::Key << "stabilizer" << YAML::Value << YAML::BeginMap << YAML::Key << "omega" << YAML::Value
-      << stabilizer_omega << YAML::EndMap;
+  emit_settings(out, *this);
   out << YAML::Key << "trajectory" << YAML::Value;
   emit_generator(out, trajectory);
   out << YAML::Key << "phases" << YAML::Value << YAML::BeginSeq;
@@ -449,7 +346,7 @@ std::string Scenario::resolved_yaml() const {
       emit_generator(out, *p.secondary);
     }
     if (p.bimanual) out << YAML::Key << "bimanual" << YAML::Value << *p.bimanual;
-    if (p.mode) out << YAML::Key << "mode" << YAML::Value << *p.mode;
+    if (p.mode) out << YAML::Key << "mode" << YAML::Value << std::string(ik::to_string(*p.mode));
     if (p.spring_force) {
       out << YAML::Key << "spring_force" << YAML::Value;
       emit_vec(out, *p.spring_force);
@@ -468,8 +365,6 @@ std::string Scenario::resolved_yaml() const {
     out << YAML::Key << "faults" << YAML::Value;
     faults.emit(out);
   }
-  out << YAML::Key << "log" << YAML::Value << YAML::BeginMap << YAML::Key << "every" << YAML::Value << log_every
-      << YAML::EndMap;
   out << YAML::Key << "expect" << YAML::Value << YAML::BeginSeq;
   for (const Expectation& e : expect) out << e.text;
   out << YAML::EndSeq;

@@ -1,13 +1,14 @@
 #pragma once
 // A scenario file (YAML), read strictly: every key, its type and range are checked, defaults are
 // those of docs/scenarios.md, and `--set KEY=VALUE` overrides are applied before the checks.
-// The Scenario struct is the resolved file: write_resolved() saves it for the run's folder.
+// The Scenario struct is the resolved file: resolved_yaml() writes it for the run's folder.
 
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "duet/ik/bimanual_ik.hpp"
 #include "duet/sim/scene_object.hpp"
 #include "faults.hpp"
 #include "duet/types.hpp"
@@ -51,7 +52,7 @@ struct PhaseSpec {
   GeneratorSpec primary;
   std::optional<GeneratorSpec> secondary;  // used while bimanual is off
   std::optional<bool> bimanual;
-  std::optional<std::string> mode;  // task | constrained
+  std::optional<ik::Mode> mode;
   std::optional<Vector6d> spring_force;
   bool capture_relative_target = false;  // T := current reference relative pose at phase start
   std::optional<bool> grasp;             // E2: grasp (true) or release (false) the object at phase start
@@ -67,45 +68,33 @@ struct Expectation {
   std::string where;     // file:line:column
 };
 
+// The IK settings a scenario starts from: core's defaults, except the T-N headroom. A scenario runs
+// the plant under the torque stabilizer, whose feedback needs the torque the QP leaves it
+// (docs/controller.md, "Torque headroom"): 0.15. Core's 0 is the paper's curve, which the IK's own
+// tests and `duet bench cycle` measure.
+inline ik::IKSettings scenario_ik_defaults() {
+  ik::IKSettings s;
+  s.tn_headroom = 0.15;
+  return s;
+}
+
+// The keys of the flat sections (name, seed, duration, model, control, ik, stabilizer, log) are the
+// rows of app/settings_table.cpp, which names the member each sets.
 struct Scenario {
   std::string file;
   std::string name;
   std::string description;
   std::uint64_t seed = 1;
-  double duration = 10.0;
+  double duration = 10.0;  // s
 
   // models
   std::string mjcf = "models/duet_scene.xml";
   std::string urdf = "models/duet.urdf";
   std::string home = "models/home_pose.yaml";
 
-  // timing
-  double dt = 0.001;  // controller period
-  int substeps = 1;   // plant steps per control cycle (plant timestep = dt / substeps)
-
-  // controller (SPEC §2; Table II defaults)
-  std::string mode = "constrained";
-  bool bimanual = true;
-  std::optional<Vector6d> relative_target;  // d* as [p (m); rotation vector (rad)], default: home
-  Vector3d tolerance_position = Vector3d::Constant(0.015);
-  Vector3d tolerance_orientation = Vector3d::Constant(2.0 * M_PI / 180.0);
-  double omega_n = 20.0, xi = 1.0;
-  Vector6d K = (Vector6d() << 400, 400, 400, 400, 400, 400).finished();
-  Vector6d D = (Vector6d() << 40, 40, 40, 40, 40, 40).finished();
-  Vector6d W1 = (Vector6d() << 1, 1, 1, 0.1, 0.1, 0.1).finished();
-  double W2 = 1e-4;
-  double W3 = 1e-4;  // posture
-  Vector6d spring_force = Vector6d::Zero();
-  Vector6d spring_stiffness = Vector6d::Constant(1000.0);
-  double spring_ramp = 0.0;  // s: f of (23) engaged along a min-jerk blend; 0 = the paper's step
-  bool torque_speed = true;
-  bool torque_include_bias = true;
-  double torque_headroom = 0.15;  // the QP plans on (1 − h)× the T-N curve; the stabilizer keeps h
-  bool lookahead = true;
-  std::string drift = "analytic";
-  bool exact_orientation_map = true;
-
-  // stabilizer
+  // the controller (SPEC §2; Table II defaults): control.dt is ik.dt, the controller period
+  ik::IKSettings ik = scenario_ik_defaults();
+  int substeps = 1;                // plant steps per control cycle (plant timestep = ik.dt / substeps)
   double stabilizer_omega = 30.0;  // rad/s: Kp = ω², Kd = 2ω
 
   GeneratorSpec trajectory;

@@ -228,9 +228,9 @@ TEST_F(Overrides, ValuesAreReadAsYamlAndReplaceTheFile) {
   const Scenario s = load_scenario(file_.string(), {"ik.tolerance.position=[0.01, 0.02, 0.005]", "ik.mode=task",
                                                     "trajectory.frequency=0.05", "duration=7",
                                                     "ik.tolerance.orientation_deg=1"});
-  EXPECT_DOUBLE_EQ(s.tolerance_position.y(), 0.02);
-  EXPECT_DOUBLE_EQ(s.tolerance_orientation.x(), M_PI / 180.0);
-  EXPECT_EQ(s.mode, "task");
+  EXPECT_DOUBLE_EQ(s.ik.delta_d[1], 0.02);
+  EXPECT_DOUBLE_EQ(s.ik.delta_d[3], M_PI / 180.0);
+  EXPECT_EQ(s.ik.mode, ik::Mode::Task);
   EXPECT_DOUBLE_EQ(s.trajectory.frequency, 0.05);
   EXPECT_DOUBLE_EQ(s.duration, 7.0);
   EXPECT_DOUBLE_EQ(s.phases.back().duration, 4.0);  // 3 s approach, the rest tracking
@@ -253,7 +253,7 @@ TEST(ResolvedScenario, ReadsBackToTheSameScenario) {
   std::ofstream(copy) << a.resolved_yaml();
   const Scenario b = load_scenario(copy.string());
   EXPECT_EQ(a.resolved_yaml(), b.resolved_yaml());
-  EXPECT_EQ(b.spring_force[2], 3.0);
+  EXPECT_EQ(b.ik.spring_f[2], 3.0);
   fs::remove(copy);
 }
 

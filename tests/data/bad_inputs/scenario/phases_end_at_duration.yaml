@@ -1,0 +1,4 @@
+duration: 3
+phases:
+  - {name: approach, duration: 3, primary: hold}
+  - {name: track, primary: hold}
