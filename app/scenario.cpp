@@ -160,30 +160,33 @@ Expectation read_expectation(const YamlReader& r, const YAML::Node& n, const std
   return e;
 }
 
-// seconds in a message: as short as the value allows (3, 0.25, 2.0000001)
-std::string seconds(double t) {
+// seconds in a message: as short as the value allows (3, 0.25, 2.0000001), to `digits` digits
+std::string seconds(double t, int digits = 10) {
   std::ostringstream s;
-  s.precision(10);
+  s.precision(digits);
   s << t;
   return s.str();
 }
 
-// A phase that is not the last ends at `end`: before the scenario's duration, leaving the phases
-// after it time. Times within kTimeTol of each other are the same time (sums of durations carry
-// rounding: 0.1 + 0.2 is 0.30000000000000004).
+constexpr double kShortestPhase = 1e-3;  // s, the least `duration` of a phase
+
+// A phase that is not the last ends at `end`: before the scenario's duration by at least the
+// shortest phase, which the last one then lasts at least (so the resolved scenario, which writes
+// the last phase's duration, reads back). Times within kTimeTol of each other are the same time:
+// sums of durations carry rounding (0.1 + 0.2 is 0.30000000000000004).
 constexpr double kTimeTol = 1e-9;  // s
 void check_phase_end(const YamlReader& r, const YAML::Node& phase, const std::string& path, double end,
                      double duration, const YAML::Node& last, std::size_t last_index) {
-  if (end > duration + kTimeTol)
-    r.fail(phase["duration"], path + ".duration",
-           "phases end at " + seconds(end) + " s, past the scenario's duration " + seconds(duration) + " s");
-  if (end >= duration - kTimeTol) {
-    const std::string name = last.IsMap() && last["name"] && last["name"].IsScalar() ? last["name"].Scalar()
-                                                                                     : "phase" + std::to_string(last_index);
-    r.fail(phase["duration"], path + ".duration",
-           "phases end at " + seconds(end) + " s, the scenario's duration: the last phase ('" + name +
-               "') would get no time");
-  }
+  const auto fail = [&](const std::string& what) {
+    r.fail(phase["duration"], path + ".duration", "phases end at " + seconds(end) + " s, " + what);
+  };
+  if (end > duration + kTimeTol) fail("past the scenario's duration " + seconds(duration) + " s");
+  const std::string name = last.IsMap() && last["name"] && last["name"].IsScalar() ? last["name"].Scalar()
+                                                                                   : "phase" + std::to_string(last_index);
+  if (end >= duration - kTimeTol) fail("the scenario's duration: the last phase ('" + name + "') would get no time");
+  if (duration - end < kShortestPhase - kTimeTol)
+    fail("leaving the last phase ('" + name + "') " + seconds(duration - end, 3) + " s of the scenario's " +
+         seconds(duration) + " s, less than the shortest phase (" + seconds(kShortestPhase) + " s)");
 }
 
 void emit_vec(YAML::Emitter& out, const Eigen::Ref<const VectorXd>& v, double scale = 1.0) {
@@ -270,7 +273,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
       phase.name = r.string(n, p, "name", "phase" + std::to_string(i));
       const bool last = i + 1 == ph.size();
       if (!last && !n["duration"]) r.fail(n, p, "every phase but the last needs a 'duration'");
-      phase.duration = r.number(n, p, "duration", 0.0, 1e-3, 1e6);
+      phase.duration = r.number(n, p, "duration", 0.0, kShortestPhase, 1e6);
       phase.start = start;
       start += phase.duration;
       if (!last) check_phase_end(r, n, p, start, s.duration, ph[ph.size() - 1], ph.size() - 1);

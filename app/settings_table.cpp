@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "duet/error.hpp"
 #include "duet/so3.hpp"
 #include "paths.hpp"
 #include "scenario.hpp"
@@ -29,7 +30,8 @@ std::string fmt(double x) {
 std::string closed_range(double min, double max) { return "[" + fmt(min) + ", " + fmt(max) + "]"; }
 
 // A row of `n` numbers (n = 1: a scalar; 3 or 6: a list, or a scalar broadcast), each in [min, max]
-// in the file's unit; the member holds value × scale. `off`: a word that stands for ∞ (no limit).
+// in the file's unit; the member holds value × scale. `off` (n = 1 only): a word that stands for ∞
+// (no limit).
 Setting numbers(const char* key, int n, Doubles at, double min, double max, const char* unit, const char* doc,
                 double scale = 1.0, const char* off = nullptr) {
   Setting st;
@@ -42,6 +44,13 @@ Setting numbers(const char* key, int n, Doubles at, double min, double max, cons
     const YAML::Node node = parent[k];
     if (off && node.IsScalar() && node.Scalar() == off) {
       std::fill(v, v + n, kInf);
+    } else if (off) {
+      try {
+        v[0] = *r.number(parent, path, k, min, max) * scale;
+      } catch (const InputError& e) {  // the same message, naming the word too
+        const std::string prefix = InputError(e.where(), e.key(), "").what();
+        throw InputError(e.where(), e.key(), std::string(e.what()).substr(prefix.size()) + ", or " + off);
+      }
     } else if (n == 1) {
       v[0] = *r.number(parent, path, k, min, max) * scale;
     } else if (n == 3) {

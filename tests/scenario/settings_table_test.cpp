@@ -76,6 +76,23 @@ TEST(SettingsTable, EveryKeyIsInTheResolvedScenarioAndCanBeSetToItsValue) {
   }
 }
 
+TEST(SettingsTable, EveryShippedScenarioReadsBackFromItsResolvedYaml) {
+  const fs::path copy = fs::temp_directory_path() / "duet_resolved_settings.yaml";
+  for (const auto& e : fs::directory_iterator(DUET_SOURCE_DIR "/scenarios")) {
+    if (e.path().extension() != ".yaml") continue;
+    for (const std::vector<std::string>& sets :
+         {std::vector<std::string>{}, {"ik.relative_target={position: [0.1, -0.2, 0.3], orientation_deg: [10, -20, 30]}"}}) {
+      const Scenario a = load_scenario(e.path().string(), sets);
+      std::ofstream(copy) << a.resolved_yaml();
+      const Scenario b = load_scenario(copy.string());
+      EXPECT_EQ(b.resolved_yaml(), a.resolved_yaml()) << e.path();
+      ASSERT_EQ(b.ik.relative_target.has_value(), a.ik.relative_target.has_value());
+      if (a.ik.relative_target) EXPECT_TRUE(b.ik.relative_target->isApprox(*a.ik.relative_target, 1e-12));
+    }
+  }
+  fs::remove(copy);
+}
+
 TEST(SettingsTable, KeysReachCoresSettingsInItsUnits) {
   const Scenario s = load_scenario(kBase, {"control.dt=0.002", "ik.tolerance.orientation_deg=[1, 2, 3]",
                                            "ik.joint_limits.qdd_max=150", "ik.torque_speed.knee=0.4",
@@ -107,7 +124,7 @@ TEST(SettingsTable, KeysReachCoresSettingsInItsUnits) {
   const Scenario off = load_scenario(kBase, {"ik.joint_limits.qdd_max=off"});
   EXPECT_TRUE(std::isinf(off.ik.qdd_max));
   EXPECT_NE(off.resolved_yaml().find("qdd_max: off"), std::string::npos);
-  EXPECT_NE(error_of(kBase, {"ik.joint_limits.qdd_max=.inf"}).find("'.inf' is not a number"), std::string::npos);
+  EXPECT_NE(error_of(kBase, {"ik.joint_limits.qdd_max=.inf"}).find("'.inf' is not a number (expected a number in [0.001, 1000000]), or off"), std::string::npos);
 }
 
 TEST(SettingsTable, DefaultsAreCoresButTheScenariosHeadroom) {
@@ -197,9 +214,16 @@ TEST(PhaseTiming, APhaseEndingAtTheDurationLeavesTheLastNoTime) {
   // past it: the message says past, in plain seconds
   EXPECT_NE(phase_error("3.25").find("phases end at 3.25 s, past the scenario's duration 3 s"), std::string::npos);
   EXPECT_NE(phase_error("3.000000002").find("past the scenario's duration 3 s"), std::string::npos);
-  // before it by more than the tolerance: valid, the last phase runs the rest
-  EXPECT_EQ(phase_error("2.999999998"), "");
+  // before it, but by less than the shortest phase (1 ms): the last phase would be shorter than any
+  // phase may be
+  EXPECT_NE(phase_error("2.999999998").find("leaving the last phase ('track') 2e-09 s of the scenario's 3 s, less than the shortest phase (0.001 s)"),
+            std::string::npos)
+      << phase_error("2.999999998");
+  EXPECT_NE(phase_error("2.9995").find("less than the shortest phase"), std::string::npos);
+  // before it by the shortest phase or more: valid, the last phase runs the rest
+  EXPECT_EQ(phase_error("2.999"), "");
   EXPECT_EQ(phase_error("2.5"), "");
+  EXPECT_NEAR(load_scenario(kBase, {"duration=3", "phases.0.duration=2.999"}).phases.back().duration, 1e-3, 1e-12);
 }
 
 TEST(PhaseTiming, RoundedSumsOfDurationsAreTheTimesTheyName) {
