@@ -35,7 +35,7 @@ void add_bench_e1_commands(Commands& c) {
 
     // bare MuJoCo: the same scene at home, zero controls, the scenario's duration
     RobotSetup robot = RobotSetup::load(s.urdf, s.mjcf, s.home);
-    robot.plant.set_timestep(s.dt / s.substeps);  // the closed loop's physics step
+    robot.plant.set_timestep(s.ik.dt / s.substeps);  // the closed loop's physics step
     const mjModel& m = robot.plant.model();
     mjData* d = &robot.plant.mutable_data();
     mju_zero(d->ctrl, m.nu);
@@ -56,7 +56,7 @@ void add_bench_e1_commands(Commands& c) {
     const nlohmann::json out{{"scenario", s.name},
                              {"duration_s", s.duration},
                              {"timestep_s", m.opt.timestep},
-                             {"control_dt_s", s.dt},
+                             {"control_dt_s", s.ik.dt},
                              {"bare_mujoco_realtime_factor", bare_rtf},
                              {"closed_loop_realtime_factor", loop_rtf},
                              {"ratio", loop_rtf / bare_rtf},
