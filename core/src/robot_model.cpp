@@ -98,10 +98,8 @@ std::string read_text(const std::string& path) {
   return text.str();
 }
 
-}  // namespace
-
-RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector<std::string>& active_joints,
-                                 const std::map<std::string, double>& held) {
+// The file read and parsed, with the values urdfdom reads but does not check refused.
+urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& urdf_path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(urdf_path, ec))
     throw InputError(urdf_path, "", std::filesystem::exists(urdf_path, ec) ? "not a file (expected a URDF file)"
@@ -123,8 +121,6 @@ RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector
     for (const std::string& m : messages) what += "; " + m;
     throw InputError(urdf_path, "", what + " (urdfdom)");
   }
-
-  // ---- values urdfdom reads but does not check ----
   for (const auto& [name, link] : urdf->links_) {
     if (!link || !link->inertial) continue;
     const urdf::Inertial& in = *link->inertial;
@@ -135,12 +131,17 @@ RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector
     if (in.ixx < 0.0 || in.iyy < 0.0 || in.izz < 0.0)
       throw InputError(urdf_path, name, "link inertia: ixx, iyy, izz must be >= 0");
   }
+  return urdf;
+}
 
-  // ---- check the joint lists against the file ----
+// The joint lists checked against the file; the index of each active joint.
+std::map<std::string, int> index_active_joints(const urdf::ModelInterface& urdf, const std::string& urdf_path,
+                                               const std::vector<std::string>& active_joints,
+                                               const std::map<std::string, double>& held) {
   std::map<std::string, int> active_index;
   for (int i = 0; i < static_cast<int>(active_joints.size()); ++i) {
     const std::string& name = active_joints[i];
-    const urdf::JointConstSharedPtr joint = urdf->getJoint(name);
+    const urdf::JointConstSharedPtr joint = urdf.getJoint(name);
     if (!joint) throw InputError(urdf_path, name, "no joint of this name in the URDF (active joint)");
     if (!is_movable(joint->type))
       throw InputError(urdf_path, name,
@@ -153,13 +154,47 @@ RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector
                                             std::to_string(joint->limits->upper));
   }
   for (const auto& [name, value] : held) {
-    const urdf::JointConstSharedPtr joint = urdf->getJoint(name);
+    const urdf::JointConstSharedPtr joint = urdf.getJoint(name);
     if (!joint) throw InputError(urdf_path, name, "no joint of this name in the URDF (held joint)");
     if (active_index.count(name)) continue;  // a whole-robot pose may name the active joints too
     if (!is_movable(joint->type))
       throw InputError(urdf_path, name, std::string("only 1-DoF joints can be held, this one is ") + type_name(joint->type));
     if (!std::isfinite(value)) throw InputError(urdf_path, name, "held value is not finite");
   }
+  return active_index;
+}
+
+// The body an active joint opens: its frame is the joint frame, placed at X_PJ in its parent.
+RobotModel::Body active_body(const urdf::Joint& joint, int parent, int idx_v, const Transform& X_PJ,
+                             const Vector3d& axis, const std::string& link) {
+  RobotModel::Body body;
+  body.parent = parent;
+  body.idx_v = idx_v;
+  body.prismatic = joint.type == urdf::Joint::PRISMATIC;
+  body.R_PJ = X_PJ.R;
+  body.p_PJ = X_PJ.p;
+  body.axis_J = axis;
+  body.axis_P = X_PJ.R * axis;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(axis[k]) == 1.0) {
+      body.axis_k = k;
+      body.axis_sign = axis[k];
+    }
+  }
+  body.R_PJ_identity = X_PJ.R == Matrix3d::Identity();
+  body.c_B.setZero();
+  body.I_C_B.setZero();
+  body.joint = joint.name;
+  body.link = link;
+  return body;
+}
+
+}  // namespace
+
+RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector<std::string>& active_joints,
+                                 const std::map<std::string, double>& held) {
+  const urdf::ModelInterfaceSharedPtr urdf = parse_urdf(urdf_path);
+  const std::map<std::string, int> active_index = index_active_joints(*urdf, urdf_path, active_joints, held);
 
   RobotModel model;
   model.urdf_path_ = urdf_path;
@@ -208,28 +243,8 @@ RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector
         stack.push_back({child, visit.body, visit.X_BL * X_LJ * joint_motion(joint.type, axis, q_held)});
         continue;
       }
-      // active: a new body whose frame is the joint frame
-      Body body;
-      body.parent = visit.body;
-      body.idx_v = active->second;
-      body.prismatic = joint.type == urdf::Joint::PRISMATIC;
-      const Transform X_PJ = visit.X_BL * X_LJ;
-      body.R_PJ = X_PJ.R;
-      body.p_PJ = X_PJ.p;
-      body.axis_J = axis;
-      body.axis_P = X_PJ.R * axis;
-      for (int k = 0; k < 3; ++k) {
-        if (std::abs(axis[k]) == 1.0) {
-          body.axis_k = k;
-          body.axis_sign = axis[k];
-        }
-      }
-      body.R_PJ_identity = X_PJ.R == Matrix3d::Identity();
-      body.c_B.setZero();
-      body.I_C_B.setZero();
-      body.joint = joint.name;
-      body.link = child->name;
-      const int i = body.idx_v;
+      const int i = active->second;
+      model.bodies_.push_back(active_body(joint, visit.body, i, visit.X_BL * X_LJ, axis, child->name));
       if (joint.limits) {
         if (joint.type != urdf::Joint::CONTINUOUS) {
           model.q_low_[i] = joint.limits->lower;
@@ -238,7 +253,6 @@ RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector
         if (joint.limits->effort > 0.0) model.tau_max_[i] = joint.limits->effort;
         if (joint.limits->velocity > 0.0) model.qd_max_[i] = joint.limits->velocity;
       }
-      model.bodies_.push_back(std::move(body));
       stack.push_back({child, static_cast<int>(model.bodies_.size()) - 1, Transform{}});
     }
   }
