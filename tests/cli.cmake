@@ -92,3 +92,17 @@ add_test(NAME cli.memory_flat
   COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/memory.sh $<TARGET_FILE:duet> ${CMAKE_SOURCE_DIR}/scenarios/e1_tracking_constrained.yaml
           ${DUET_SCENARIO_RUNS}/memory)
 set_tests_properties(cli.memory_flat PROPERTIES LABELS "slow" TIMEOUT 1800)
+
+# convergence with the physics step (docs/fidelity.md): each run at plant steps of 1, 0.5, 0.25 and
+# 0.1 ms gives the plant figures of 0.1 ms within 0.5 mm / 0.05° (E2 also the force within 2 % of f),
+# and passes its own expect: lines; every scenario in full
+foreach(name e1_tracking_constrained e1_tracking_task e2_tension_constrained e2_tension_task)
+  set(force_tolerance 0.02)
+  if(name MATCHES "^e1_")
+    set(force_tolerance -)
+  endif()
+  add_test(NAME fidelity.convergence_${name}
+    COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/convergence.sh $<TARGET_FILE:duet> ${CMAKE_SOURCE_DIR}/scenarios/${name}.yaml
+            ${DUET_SCENARIO_RUNS}/convergence_${name} 0.0005 0.05 ${force_tolerance})
+  set_tests_properties(fidelity.convergence_${name} PROPERTIES LABELS "slow" TIMEOUT 1800)
+endforeach()

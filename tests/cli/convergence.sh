@@ -3,8 +3,8 @@
 # and 0.1 ms (control.substeps 1, 2, 4, 10; control still at Δt) gives the same plant figures as at
 # 0.1 ms, within a stated tolerance: the largest relative error per axis within TOL_P m / TOL_O deg,
 # the largest joint-limit overrun within 0.1 mrad and, with an object, the median, min and max of the
-# measured force within TOL_F of the commanded force (fraction). Each run must also pass its own
-# expect: lines.
+# measured force within TOL_F of the commanded force (a fraction; '-' leaves the force out). Each run
+# must also pass its own expect: lines.
 # usage: convergence.sh DUET SCENARIO OUT_DIR TOL_P TOL_O TOL_F [--set KEY=VALUE ...]
 set -euo pipefail
 duet=$1 scenario=$2 out=$3 tol_p=$4 tol_o=$5 tol_f=$6
@@ -16,7 +16,8 @@ for sub in 1 2 4 10; do
 done
 /usr/bin/python3 - "$out" "$tol_p" "$tol_o" "$tol_f" <<'PY'
 import json, sys
-out, tol_p, tol_o, tol_f = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+out, tol_p, tol_o = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
+tol_f = float(sys.argv[4]) if sys.argv[4] != "-" else 0.0
 runs = {sub: json.load(open(f"{out}/sub{sub}/summary.json")) for sub in (1, 2, 4, 10)}
 fine = runs[10]
 ok = True
@@ -33,7 +34,7 @@ for i, axis in enumerate(("x", "y", "z", "rx", "ry", "rz")):
            {s: r["relative_error"]["plant"]["max_abs"][i] for s, r in runs.items()}, tol)
 report("joint limits, plant overrun (rad)", {s: r["joint_limits"]["max_violation_plant"] for s, r in runs.items()}, 1e-4)
 force = fine.get("object", {}).get("force", {})
-if "measured" in force:
+if "measured" in force and sys.argv[4] != "-":
     fc = force["commanded"]
     for q in ("median", "min", "max"):
         report(f"object force {q} (N)", {s: r["object"]["force"]["measured"][q] for s, r in runs.items()}, tol_f * fc)
