@@ -2,7 +2,9 @@
 // A fast CSV writer for the per-cycle log: numbers are formatted with std::to_chars into a fixed
 // line buffer and written through a large stdio buffer. No allocation per row. flush() is called at
 // the end of a run and on interruption, so the log is complete up to the last finished cycle.
+// The columns and what goes in them are the table of log_columns.hpp.
 
+#include <cassert>
 #include <charconv>
 #include <cstdio>
 #include <string>
@@ -53,7 +55,9 @@ class CsvLog {
     for (Eigen::Index i = 0; i < v.size(); ++i) value(static_cast<double>(v[i]));
   }
   // Ends the row. Returns false when the write failed (disk full, ...); the caller reports it.
+  // A row has as many cells as the header (checked in debug builds).
   bool end_row() {
+    assert(cell_ == columns_ && "a log row has other than the header's number of cells");
     line_[n_++] = '\n';
     const bool ok = write_raw(line_, n_);
     n_ = 0;
@@ -61,6 +65,7 @@ class CsvLog {
     return ok;
   }
   int columns() const { return columns_; }
+  int cells() const { return cell_; }  // of the row being written
   bool flush() { return file_ && std::fflush(file_) == 0 && !failed_; }
   bool failed() const { return failed_; }
   void close() {

@@ -1,6 +1,6 @@
 #pragma once
 // Run-time faults (docs/faults.md): what the sensors, the actuators and the world do wrong during a
-// run, set in a scenario's `faults:` section. The controller's reactions are in run.cpp:
+// run, set in a scenario's `faults:` section. The controller's reactions are in closed_loop.cpp:
 //
 //   joint sensors  true q, q̇ → + Gaussian noise → delay line (latency) → packet loss (hold last)
 //                  → non-finite bursts → [controller] a non-finite reading is never used: the IK

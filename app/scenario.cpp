@@ -4,7 +4,7 @@
 #include "duet/pose_generator.hpp"
 #include "paths.hpp"
 #include "robot_setup.hpp"
-#include "run.hpp"
+#include "summary_figures.hpp"
 
 #include <algorithm>
 #include <cmath>

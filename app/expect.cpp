@@ -1,0 +1,91 @@
+#include "expect.hpp"
+
+#include <vector>
+
+namespace duet::app {
+
+using json = nlohmann::json;
+
+const json* find_figure(const json& summary, const std::string& path) {
+  const json* node = &summary;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = path.find('.', start);
+    const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (!node->is_object() || !node->contains(key)) return nullptr;
+    node = &(*node)[key];
+    if (dot == std::string::npos) return node;
+    start = dot + 1;
+  }
+}
+
+bool evaluate_expectations(const Scenario& s, json& summary) {
+  const auto lookup = [&](const std::string& path) { return find_figure(summary, path); };
+  const auto as_values = [](const json& j, std::vector<double>& out) {
+    out.clear();
+    if (j.is_number() || j.is_boolean()) out.push_back(j.is_boolean() ? (j.get<bool>() ? 1.0 : 0.0) : j.get<double>());
+    else if (j.is_array())
+      for (const json& x : j)
+        if (x.is_number()) out.push_back(x.get<double>());
+        else return false;
+    else return false;
+    return true;
+  };
+  json verdict = json::array();
+  bool all = true;
+  std::vector<double> lhs, rhs;
+  for (const Expectation& e : s.expect) {
+    json line{{"expect", e.text}, {"where", e.where}};
+    bool pass = false;
+    std::string note;
+    const json* m = lookup(e.metric);
+    if (!m || !as_values(*m, lhs)) {
+      note = "no figure '" + e.metric + "' in the summary";
+    } else {
+      line["value"] = *m;
+      rhs = e.rhs_values;
+      if (!e.rhs_name.empty()) {
+        const json* r = lookup(e.rhs_name);
+        std::vector<double> base;
+        if (!r || !as_values(*r, base)) {
+          note = "no figure '" + e.rhs_name + "' in the summary";
+          rhs.clear();
+        } else {
+          if (rhs.empty()) rhs.assign(base.size(), 0.0);
+          if (rhs.size() == 1) rhs.assign(base.size(), rhs[0]);
+          if (base.size() == 1) base.assign(rhs.size(), base[0]);
+          if (rhs.size() != base.size()) {
+            note = "sizes differ";
+            rhs.clear();
+          } else {
+            for (std::size_t i = 0; i < rhs.size(); ++i) rhs[i] += base[i];
+          }
+        }
+      }
+      if (!rhs.empty()) {
+        line["bound"] = rhs;
+        if (rhs.size() == 1) rhs.assign(lhs.size(), rhs[0]);
+        if (rhs.size() != lhs.size()) {
+          note = "the figure has " + std::to_string(lhs.size()) + " values, the bound " + std::to_string(rhs.size());
+        } else {
+          pass = true;
+          for (std::size_t i = 0; i < lhs.size(); ++i) {
+            const double a = lhs[i], b = rhs[i];
+            const bool ok = e.op == "<" ? a < b : e.op == "<=" ? a <= b : e.op == ">" ? a > b
+                          : e.op == ">=" ? a >= b : e.op == "==" ? a == b : a != b;
+            pass = pass && ok;
+          }
+        }
+      }
+    }
+    line["pass"] = pass;
+    if (!note.empty()) line["note"] = note;
+    all = all && pass;
+    verdict.push_back(line);
+  }
+  summary["verdict"] = verdict;
+  summary["pass"] = all;
+  return all;
+}
+
+}  // namespace duet::app
