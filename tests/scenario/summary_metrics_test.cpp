@@ -1,9 +1,11 @@
-// The figures an expect: line may name (summary_metrics(), checked by load_scenario) are exactly
-// figures a run writes: a press run with an object and faults has every one of them in its summary.
+// The figures an expect: line may name (summary_metrics(), checked by load_scenario, from the run
+// metrics' figure table) are exactly the figures a run writes: a press run with an object and faults
+// has every one of them in its summary, and every figure in its summary is one of them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "run.hpp"
@@ -25,14 +27,29 @@ TEST(SummaryMetrics, EveryNameIsInARunsSummary) {
   const RunResult r = run_scenario(s, opt);
   ASSERT_LE(r.exit_code, 1) << r.summary.dump(2);
   for (const std::string& name : summary_metrics()) EXPECT_NE(find_figure(r.summary, name), nullptr) << name;
-  // and the other way round, for the groups an expect: line uses most: nothing left out
-  for (const char* group : {"qp", "faults", "joint_limits", "samples_outside_band"})
-    for (const auto& [key, value] : r.summary[group].items())
-      if (value.is_number()) {
-        const std::string name = std::string(group) + "." + key;
-        EXPECT_NE(std::find(summary_metrics().begin(), summary_metrics().end(), name), summary_metrics().end())
-            << name << " is written but not in summary_metrics()";
-      }
+  // and the other way round: every number, boolean or list of numbers the run wrote is a name an
+  // expect: line may use, but for the run's own outcome and the per-joint, per-push and render details
+  const std::vector<std::string> not_figures{"verdict", "pass", "exit_code", "render",
+                                             "stabilizer.saturated_cycles_by_joint", "faults.pushes"};
+  const auto listed = [](const std::string& name) {
+    return std::find(summary_metrics().begin(), summary_metrics().end(), name) != summary_metrics().end();
+  };
+  int leaves = 0;
+  std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& j,
+                                                                          const std::string& path) {
+    if (std::find(not_figures.begin(), not_figures.end(), path) != not_figures.end()) return;
+    if (j.is_object()) {
+      for (const auto& [key, value] : j.items()) walk(value, path.empty() ? key : path + "." + key);
+      return;
+    }
+    const bool numbers = j.is_array() && !j.empty() && std::all_of(j.begin(), j.end(), [](const auto& x) { return x.is_number(); });
+    if (j.is_number() || j.is_boolean() || numbers) {
+      ++leaves;
+      EXPECT_TRUE(listed(path)) << path << " is written but not in summary_metrics()";
+    }
+  };
+  walk(r.summary, "");
+  EXPECT_GT(leaves, 40);
   fs::remove_all(opt.out_dir);
 }
 
