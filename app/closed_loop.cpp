@@ -1,17 +1,16 @@
 #include "closed_loop.hpp"
 
 #include "duet/ik/measured_pose.hpp"
-#include "ik_settings.hpp"
 
 namespace duet::app {
 
 ClosedLoop::ClosedLoop(const Scenario& s, RobotSetup& robot)
     : s_(s),
       robot_(robot),
-      ik_(robot.model, ik_settings(s)),
+      ik_(robot.model, s.ik),
       stabilizer_(robot.model, ik::StabilizerGains::uniform(robot.model.nv(), s.stabilizer_omega)),
       object_(sim::make_scene_object(s.object, robot.plant)),
-      sensors_(s.faults, robot.qp_joints, s.seed, s.dt),
+      sensors_(s.faults, robot.qp_joints, s.seed, s.ik.dt),
       actuators_(s.faults, robot.qp_joints, robot.model.tau_max(), robot.model.qd_max(), ik_.settings().tn_knee),
       pushes_(s.faults, robot.plant) {
   ik_.reset(robot.q_home_qp);
@@ -76,9 +75,9 @@ bool ClosedLoop::control(const ik::HandTargets& targets, double t) {
 }
 
 const CycleRecord& ClosedLoop::step(std::int64_t k, const ik::HandTargets& targets, int phase, bool measure) {
-  const double t = static_cast<double>(k) * s_.dt;
+  const double t = static_cast<double>(k) * s_.ik.dt;
   rec_.k = k;
-  rec_.t = t + s_.dt;
+  rec_.t = t + s_.ik.dt;
   rec_.phase = phase;
   rec_.measure = measure;
   rec_.complete = false;
@@ -86,7 +85,7 @@ const CycleRecord& ClosedLoop::step(std::int64_t k, const ik::HandTargets& targe
 
   // a skipped cycle: no controller at all, the plant keeps the last torque (zero-order hold)
   rec_.skipped = false;
-  for (const SkippedCycles& w : s_.faults.skips) rec_.skipped = rec_.skipped || in_window(w.start, w.cycles, k, s_.dt);
+  for (const SkippedCycles& w : s_.faults.skips) rec_.skipped = rec_.skipped || in_window(w.start, w.cycles, k, s_.ik.dt);
   rec_.fault = rec_.skipped ? kFaultSkipped : 0u;
   rec_.reaction = Reaction::none;
   rec_.saturated = false;
@@ -109,7 +108,7 @@ const CycleRecord& ClosedLoop::step(std::int64_t k, const ik::HandTargets& targe
     return rec_;
   }
   if (object_) {
-    object_->update(robot_.plant, t + s_.dt);
+    object_->update(robot_.plant, t + s_.ik.dt);
     rec_.object = object_->figures();
   }
   measure_after_step();

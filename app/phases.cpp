@@ -58,7 +58,7 @@ void PhaseSequencer::enter(ClosedLoop& loop) {
   const PhaseSpec& ph = clock_.phase();
   ik::BimanualIK& ik = loop.ik();
   if (ph.bimanual) ik.set_bimanual(*ph.bimanual);
-  if (ph.mode) ik.set_mode(*ph.mode == "task" ? ik::Mode::Task : ik::Mode::Constrained);
+  if (ph.mode) ik.set_mode(*ph.mode);
   if (ph.spring_force) ik.set_spring(*ph.spring_force, ik.settings().spring_k);
   if (ph.capture_relative_target) ik.capture_relative_target();
   if (loop.object() && ph.grasp) loop.object()->set_grasp(loop.plant(), *ph.grasp);

@@ -90,8 +90,8 @@ void write_text(const fs::path& path, const std::string& text) {
 MetricsSetup metrics_setup(const Scenario& s, const RobotSetup& robot, const ClosedLoop& loop) {
   MetricsSetup m;
   m.scenario = s.name;
-  m.mode = s.mode;
-  m.dt = s.dt;
+  m.mode = std::string(ik::to_string(s.ik.mode));
+  m.dt = s.ik.dt;
   if (loop.record().has_object) m.object_type = s.object.type;
   m.joint_names = robot.model.joint_names();
   m.q_low = robot.model.q_low();
@@ -106,6 +106,7 @@ MetricsSetup metrics_setup(const Scenario& s, const RobotSetup& robot, const Clo
 RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   // ---- set-up: everything that can be wrong with the input fails here, before the output folder
   RobotSetup robot = RobotSetup::load(s.urdf, s.mjcf, s.home);
+  robot.plant.set_timestep(s.ik.dt / s.substeps);  // one control period of the plant is Δt
   ClosedLoop loop(s, robot);
   PhaseSequencer phases(s, loop);
 
@@ -126,10 +127,10 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   Progress progress(s, opt.quiet);
   std::string failure;
   ik::HandTargets targets;
-  const auto total_cycles = static_cast<std::int64_t>(std::llround(s.duration / s.dt));
+  const auto total_cycles = static_cast<std::int64_t>(std::llround(s.duration / s.ik.dt));
   frames.due(loop.initial_record());
   for (std::int64_t k = 0; k < total_cycles && !g_signal && !frames.done(); ++k) {
-    const double t = static_cast<double>(k) * s.dt;
+    const double t = static_cast<double>(k) * s.ik.dt;
     phases.advance(t, loop);
     phases.desired(t, loop.ik(), targets);
     const CycleRecord& r = loop.step(k, targets, static_cast<int>(phases.index()), phases.phase().measure);

@@ -28,10 +28,11 @@ TEST(RunCycle, AllocatesNothingOnceSized) {
                                    {"faults.latency=2", "faults.drop_rate=0.05", "faults.noise.position=1e-4",
                                     "faults.push={hand: right, force: [0, 5, 0], start: 0.05, duration: 0.1}"});
   RobotSetup robot = RobotSetup::load(s.urdf, s.mjcf, s.home);
+  robot.plant.set_timestep(s.ik.dt / s.substeps);
   ClosedLoop loop(s, robot);
   PhaseSequencer phases(s, loop);
   MetricsSetup ms;
-  ms.dt = s.dt;
+  ms.dt = s.ik.dt;
   ms.joint_names = robot.model.joint_names();
   ms.q_low = robot.model.q_low();
   ms.q_high = robot.model.q_high();
@@ -41,7 +42,7 @@ TEST(RunCycle, AllocatesNothingOnceSized) {
   log.open(file.string(), {robot.qp_joints, true, false});
   ik::HandTargets targets;
   const auto cycle = [&](std::int64_t k) {
-    const double t = static_cast<double>(k) * s.dt;
+    const double t = static_cast<double>(k) * s.ik.dt;
     phases.advance(t, loop);
     phases.desired(t, loop.ik(), targets);
     const CycleRecord& r = loop.step(k, targets, static_cast<int>(phases.index()), phases.phase().measure);
