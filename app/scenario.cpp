@@ -4,8 +4,8 @@
 #include "duet/pose_generator.hpp"
 #include "paths.hpp"
 #include "robot_setup.hpp"
-#include "run.hpp"
 #include "settings_table.hpp"
+#include "summary_figures.hpp"
 
 #include <algorithm>
 #include <cmath>
