@@ -1,5 +1,5 @@
 # duet::core — Eigen and urdfdom only. Never MuJoCo.
-file(GLOB DUET_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB DUET_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/qp/*.cpp)
 add_library(duet_core ${DUET_CORE_SOURCES})
 add_library(duet::core ALIAS duet_core)
 set_target_properties(duet_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)

@@ -19,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "duet/detail/qp_workspace.hpp"
 #include "duet/types.hpp"
 
 namespace duet::qp {
@@ -107,87 +108,8 @@ class Solver {
   const Result& result() const { return result_; }
 
  private:
-  // One member of the working set: the constraint nᵀx ≥ b with n = sign·c_k, b = l_k (sign +1) or
-  // n = -c_k, b = -u_k (sign -1); k < m is a row of C, k ≥ m the bound of x_{k-m}.
-  struct Active {
-    int k = 0;
-    int sign = 1;
-    bool equality = false;  // l = u: never dropped, multiplier of either sign
-  };
-
-  // The solve is instantiated for the padded size NP = n rounded up to a multiple of 4 (4 ... 32),
-  // so that the loops over J's columns have compile-time trip counts; NP = 0 is the run-time size.
-  template <int NP> const Result& solve_padded(const Problem& p, Changes changes);
-  bool validate(const Problem& p) const;
-  // l = u for row k < m, lb = ub for bound k - m (from sides_: valid after compute_thresholds)
-  bool is_equality(int k) const { return sides_[k] == -sides_[k + sides_stride_]; }
-  template <int NP> bool factorize(const Problem& p);  // L Lᵀ = H, J = L⁻ᵀ
-  bool compute_row_scale(const Problem& p);   // 1/‖c_i‖; false for a NaN or ±∞ in C
-  double normal_dot(const Problem& p, const Active& a, const double* v) const;  // nᵀv
-  // b of nᵀx ≥ b: l_k or -u_k for a row, lb or -ub for a bound; an index, not a branch (W mixes
-  // rows, bounds and sides unpredictably)
-  double rhs(const Active& a) const { return sides_[a.k + ((1 - a.sign) >> 1) * sides_stride_]; }
-  template <int NP> void compute_d(const Problem& p, const Active& a);           // d = Jᵀn
-  template <int NP> double reflector(int n, int q);  // Householder vector of d₂, w = J₂v; ‖d₂‖
-  template <int NP> void add_column(int n);          // J₂ ← J₂P, R(:,q) = [d₁; ‖d₂‖]
-  template <int NP> void drop(int pos);               // remove W[pos], re-triangularise R, rotate J
-  template <int NP> void readd_working_set(const Problem& p);  // warm start on new H, C
-  template <int NP> void primal_dual_from_working_set(const Problem& p);  // x, u on W (EQP)
-  template <int NP> void invert_r();  // T_ = R⁻¹ for the EQP of an unchanged W
-  void multiply_rinv_transposed(int q, const double* b, double* v) const;  // v = R⁻ᵀb with T_
-  bool compute_thresholds(const Problem& p);  // lo_, hi_, sides_; false for an invalid l, u, lb or ub
-  // s = C x and the scan; 0 when none is violated. allow_float: the rows may be judged by Ĉ in float
-  double most_violated(const Problem& p, Active& add, bool allow_float = true);
-  // the rows' upper bounds from Ĉ in float, with the largest and the first row of its block
-  bool float_scan_rows(int n, int m, double& best_value, int& best_first);
-  void build_float_rows(const Problem& p);             // Ĉ = float(diag(1/‖c_i‖) C), ‖ĉ_i‖₁
-  bool solve_working_set_directly(const Problem& p);    // Result::direct
-  // Result from x_, u_ and W; objective_known: eqp_objective_ is the objective at x_
-  void finish(const Problem& p, Status s, int iterations, bool objective_known = false);
-
   Result result_;
-  int nmax_ = 0, mmax_ = 0;  // sized capacity
-  int n_ = -1, m_ = -1;      // sizes of the last factorised problem
-  bool factor_valid_ = false;   // J_, R_ hold the factorisation of H_seen_, C_seen_ and W_
-  bool keep_working_set_ = false;
-  int updates_since_factorization_ = 0;
-
-  // J_ and R_ are np×np with leading dimension np = n rounded up to a multiple of 4; the padding
-  // rows and columns of J_ are zero, and so are the padding entries of x_, d_, z_, w_, g_.
-  int np_ = 0;
-  VectorXd J_;  // J = L⁻ᵀQ (Goldfarb–Idnani 1983, §3), column-major np×np
-  VectorXd R_;  // upper triangular: Qᵀ L⁻¹ N_W = [R; 0], column-major, leading dimension np
-  VectorXd rinv_;             // 1 / R(j, j)
-  // R⁻¹ (leading dimension np) while rinv_matrix_valid_: built when a warm start finds W on the same
-  // R, dropped by any change of R; the EQP then multiplies by it instead of substituting
-  VectorXd T_;
-  bool rinv_matrix_valid_ = false;
-  VectorXd H_seen_, C_seen_;  // the matrices J_ was built from, to detect an unchanged H, C
-  VectorXd row_scale_;        // m: 1/‖c_i‖ (1 for a zero row)
-  VectorXd x_, s_, d_, z_, r_, u_, v_, w_, g_;  // iterate, C x, Jᵀn, step, R⁻¹d, multipliers, scratch, g
-  VectorXd hv_;               // the Householder vector of the pending add (scaled)
-  double eqp_objective_ = 0.0;  // ½xᵀHx + gᵀx at the x of primal_dual_from_working_set
-  double hbeta_ = 0.0, hscale_ = 1.0, hsigma_ = 0.0;  // its β, scale and ‖d₂‖/scale
-  VectorXd lo_, hi_;          // m + n: the scan's thresholds, l/‖c‖ - tol(1 + |l|/‖c‖), u/‖c‖ + ...
-  // 2(m + n): b of either side of constraint k, l_k (or lb) at k, -u_k (or -ub) at k + m + n
-  VectorXd sides_;
-  int sides_stride_ = 0;  // m + n
-  VectorXd free_;             // m + n: 1 outside the working set, 0 in it
-  VectorXd scan_;             // m + n: the scaled excess of each constraint over its threshold
-  // the float scan's rows: Ĉ (pad4(m)×n, built for the C of J after Settings::float_scan_after
-  // double scans of it), ‖ĉ_i‖₁, Ĉx and x in float
-  Eigen::VectorXf float_rows_, float_s_, float_x_;
-  VectorXd float_row_l1_;
-  bool float_rows_valid_ = false;  // float_rows_ is Ĉ of the C that J was built with
-  int double_scans_ = 0;           // scans of this C in double so far, up to Settings::float_scan_after
-  std::vector<Active> W_;            // the working set, capacity n
-  std::vector<Active> W_old_;        // scratch for readd_working_set
-  // solve_working_set_directly: G = [H_FF N_F; N_Fᵀ 0] with its border row, overwritten by L of
-  // G = L D Lᵀ; 1/L(j,j); z = [x_F; -u_rows]
-  VectorXd eqp_G_, eqp_linv_, eqp_z_;
-  std::vector<int> eqp_free_, eqp_row_pos_, eqp_bound_pos_;  // F; the positions in W of its rows, its bounds
-  std::vector<int> eqp_row_k_;  // the rows of W: their index in C and side
-  VectorXd eqp_row_sign_;
+  detail::Workspace ws_;  // the factorisation, the working set and every buffer (core/src/qp/)
 };
 
 }  // namespace duet::qp
