@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -44,21 +45,11 @@ void run_solve(const std::vector<std::string>& args, bool as_json, bool cold, in
     const qp::Result& r = solver.solve(p);
     const double us = microseconds(Clock::now() - t0);
     if (as_json) {
-      nlohmann::json j;
-      j["problem"] = q.where;
-      j["n"] = p.n();
-      j["m"] = p.m();
-      j["status"] = std::string(qp::to_string(r.status));
-      j["objective"] = r.objective;
-      j["x"] = vector_json(r.x);
-      j["y_rows"] = vector_json(r.y_rows);
-      j["y_bounds"] = vector_json(r.y_bounds);
-      j["active_rows"] = r.active_rows;
-      j["active_bounds"] = r.active_bounds;
-      j["iterations"] = r.iterations;
-      j["warm_started"] = r.warm_started;
-      j["direct"] = r.direct;
-      j["solve_us"] = us;
+      const nlohmann::json j = {
+          {"problem", q.where}, {"n", p.n()}, {"m", p.m()}, {"status", std::string(qp::to_string(r.status))},
+          {"objective", r.objective}, {"x", vector_json(r.x)}, {"y_rows", vector_json(r.y_rows)},
+          {"y_bounds", vector_json(r.y_bounds)}, {"active_rows", r.active_rows}, {"active_bounds", r.active_bounds},
+          {"iterations", r.iterations}, {"warm_started", r.warm_started}, {"direct", r.direct}, {"solve_us", us}};
       std::printf("%s\n", j.dump().c_str());
     } else {
       std::printf("%s: n=%d m=%d  %s  objective %.10g  iterations %d  active %d rows + %d bounds%s  %.1f us\n",
@@ -85,81 +76,83 @@ Figure summarize(std::vector<double> v) {
   return f;
 }
 
-void run_bench(bool as_json, std::uint64_t seed) {
-  constexpr int kCold = IkShapedQp::kColdProblems, kSteps = IkShapedQp::kSequenceSteps;
-  // reference in the same run: an Eigen LLT of the same 19×19 H and one solve
-  std::vector<double> llt_us, cold_us, warm_us, told_us, drift_us, cold_iterations;
-  int changes_warm = 0, changes_drift = 0, direct_drift = 0, optimal = 0, total = 0;
+// The cold problems, each from an empty working set, with an Eigen LLT of the same 19×19 H and one
+// solve as the reference measured in the same run
+struct ColdTimes {
+  std::vector<double> llt_us, us, iterations;
+  int optimal = 0;
   double active_sum = 0.0;
-  {
-    qp::Solver solver(IkShapedQp::kN, IkShapedQp::kRows);
-    Eigen::LLT<MatrixXd> llt(IkShapedQp::kN);
-    VectorXd x(IkShapedQp::kN);
-    for (int k = 0; k < kCold; ++k) {
-      IkShapedQp gen(seed + static_cast<std::uint64_t>(k));
-      const qp::Problem& p = gen.problem();
-      auto t0 = Clock::now();
-      llt.compute(p.H);
-      x = llt.solve(p.g);
-      llt_us.push_back(microseconds(Clock::now() - t0));
-      solver.reset();
-      t0 = Clock::now();
-      const qp::Result& r = solver.solve(p);
-      cold_us.push_back(microseconds(Clock::now() - t0));
-      cold_iterations.push_back(r.iterations);
-      optimal += r.status == qp::Status::Optimal;
-      active_sum += r.active_rows + r.active_bounds;
-      ++total;
-    }
-  }
-  // pass 0: warm, the solver comparing H and C with the previous ones; pass 1: the same sequence with
-  // the caller saying only the vectors changed (Solver::Changes::vectors_only); pass 2: drift
-  for (int pass = 0; pass < 3; ++pass) {
-    const bool drift = pass == 2, told = pass == 1;
-    const auto changes = told ? qp::Solver::Changes::vectors_only : qp::Solver::Changes::detect;
-    std::vector<double>& times = drift ? drift_us : (told ? told_us : warm_us);
-    IkShapedQp gen(seed);
-    qp::Solver solver(IkShapedQp::kN, IkShapedQp::kRows);
-    std::vector<int> previous;
-    for (int step = 0; step < kSteps; ++step) {
-      gen.step(drift);
-      // the first solve is cold: nothing to promise about
-      const auto t0 = Clock::now();
-      const qp::Result& r = solver.solve(gen.problem(), step > 0 ? changes : qp::Solver::Changes::detect);
-      times.push_back(microseconds(Clock::now() - t0));
-      optimal += r.status == qp::Status::Optimal;
-      direct_drift += drift && r.direct;
-      ++total;
-      if (told) continue;
-      std::vector<int> active = r.active;
-      std::sort(active.begin(), active.end());
-      if (step > 0 && active != previous) ++(drift ? changes_drift : changes_warm);
-      previous = active;
-    }
-  }
-  const Figure llt = summarize(llt_us), cold = summarize(cold_us), warm = summarize(warm_us), drift = summarize(drift_us);
-  const Figure told = summarize(told_us);
-  const Figure iters = summarize(cold_iterations);
-  const double mean_active = active_sum / kCold;
+};
+ColdTimes time_cold(std::uint64_t seed) {
+  ColdTimes t;
+  qp::Solver solver(IkShapedQp::kN, IkShapedQp::kRows);
+  Eigen::LLT<MatrixXd> llt(IkShapedQp::kN);
+  VectorXd x(IkShapedQp::kN);
+  for_each_bench_cold_problem(seed, IkShapedQp::kColdProblems, [&](int, const qp::Problem& p) {
+    auto t0 = Clock::now();
+    llt.compute(p.H);
+    x = llt.solve(p.g);
+    t.llt_us.push_back(microseconds(Clock::now() - t0));
+    solver.reset();
+    t0 = Clock::now();
+    const qp::Result& r = solver.solve(p);
+    t.us.push_back(microseconds(Clock::now() - t0));
+    t.iterations.push_back(r.iterations);
+    t.optimal += r.status == qp::Status::Optimal;
+    t.active_sum += r.active_rows + r.active_bounds;
+  });
+  return t;
+}
+
+// One sequence, each solve warm-started from the previous, with `changes` said of every solve but
+// the first; how often the final active set changed and how many solves took the direct path
+struct SequenceTimes {
+  std::vector<double> us;
+  int optimal = 0, active_set_changes = 0, direct = 0;
+};
+SequenceTimes time_sequence(std::uint64_t seed, bool drift, qp::Solver::Changes changes) {
+  SequenceTimes t;
+  qp::Solver solver(IkShapedQp::kN, IkShapedQp::kRows);
+  std::vector<int> previous, active;
+  for_each_bench_sequence_problem(seed, drift, IkShapedQp::kSequenceSteps, [&](int step, const qp::Problem& p) {
+    // the first solve is cold: nothing to promise about
+    const auto t0 = Clock::now();
+    const qp::Result& r = solver.solve(p, step > 0 ? changes : qp::Solver::Changes::detect);
+    t.us.push_back(microseconds(Clock::now() - t0));
+    t.optimal += r.status == qp::Status::Optimal;
+    t.direct += r.direct;
+    active = r.active;
+    std::sort(active.begin(), active.end());
+    if (step > 0 && active != previous) ++t.active_set_changes;
+    previous = active;
+  });
+  return t;
+}
+
+void print_bench(bool as_json, std::uint64_t seed, const ColdTimes& c, const SequenceTimes& w, const SequenceTimes& t,
+                 const SequenceTimes& d) {
+  constexpr int kCold = IkShapedQp::kColdProblems, kSteps = IkShapedQp::kSequenceSteps;
+  const Figure llt = summarize(c.llt_us), cold = summarize(c.us), warm = summarize(w.us), drift = summarize(d.us);
+  const Figure told = summarize(t.us);
+  const Figure iters = summarize(c.iterations);
+  const double mean_active = c.active_sum / kCold;
+  const double warm_changes = 100.0 * w.active_set_changes / (kSteps - 1);
+  const double drift_changes = 100.0 * d.active_set_changes / (kSteps - 1);
+  const double drift_direct = 100.0 * d.direct / kSteps;
+  const int optimal = c.optimal + w.optimal + t.optimal + d.optimal;
+  const int total = kCold + 3 * kSteps;
   if (as_json) {
-    nlohmann::json j;
-    j["cold_median_us"] = cold.median;
-    j["cold_p99_us"] = cold.p99;
-    j["warm_median_us"] = warm.median;
-    j["warm_p99_us"] = warm.p99;
-    j["warm_vectors_only_median_us"] = told.median;
-    j["warm_vectors_only_p99_us"] = told.p99;
-    j["drift_median_us"] = drift.median;
-    j["drift_p99_us"] = drift.p99;
-    j["reference_llt_median_us"] = llt.median;
-    j["cold_median_iterations"] = iters.median;
-    j["cold_mean_active"] = mean_active;
-    j["warm_active_set_change_percent"] = 100.0 * changes_warm / (kSteps - 1);
-    j["drift_active_set_change_percent"] = 100.0 * changes_drift / (kSteps - 1);
-    j["drift_direct_percent"] = 100.0 * direct_drift / kSteps;
-    j["optimal"] = optimal;
-    j["solves"] = total;
-    j["build_isa"] = build_isa();
+    nlohmann::json j = {{"reference_llt_median_us", llt.median}, {"cold_median_iterations", iters.median},
+                        {"cold_mean_active", mean_active}, {"warm_active_set_change_percent", warm_changes},
+                        {"drift_active_set_change_percent", drift_changes}, {"drift_direct_percent", drift_direct},
+                        {"optimal", optimal}, {"solves", total}, {"build_isa", build_isa()}};
+    // each timed set's median and p99
+    const std::pair<const char*, const Figure*> timed[] = {
+        {"cold", &cold}, {"warm", &warm}, {"warm_vectors_only", &told}, {"drift", &drift}};
+    for (const auto& [name, f] : timed) {
+      j[std::string(name) + "_median_us"] = f->median;
+      j[std::string(name) + "_p99_us"] = f->p99;
+    }
     std::printf("%s\n", j.dump().c_str());
     return;
   }
@@ -168,13 +161,23 @@ void run_bench(bool as_json, std::uint64_t seed) {
   std::printf("  cold   %4d problems      median %7.2f us   p99 %7.2f us   (median %g iterations, %.1f active)\n", kCold,
               cold.median, cold.p99, iters.median, mean_active);
   std::printf("  warm   %4d-step sequence median %7.2f us   p99 %7.2f us   (active set changed on %.1f%% of steps)\n",
-              kSteps, warm.median, warm.p99, 100.0 * changes_warm / (kSteps - 1));
+              kSteps, warm.median, warm.p99, warm_changes);
   std::printf("  warm, told only the vectors changed     median %7.2f us   p99 %7.2f us   (Solver::Changes::vectors_only)\n",
               told.median, told.p99);
   std::printf("  drift  %4d-step sequence median %7.2f us   p99 %7.2f us   (H and C drift too; changes %.1f%%, direct %.1f%%)\n",
-              kSteps, drift.median, drift.p99, 100.0 * changes_drift / (kSteps - 1), 100.0 * direct_drift / kSteps);
+              kSteps, drift.median, drift.p99, drift_changes, drift_direct);
   std::printf("  reference: Eigen LLT of H + one solve, median %.2f us\n", llt.median);
   std::printf("  %d of %d solves optimal; built for %s\n", optimal, total, build_isa());
+}
+
+// cold, then the warm sequence twice (the solver comparing H and C itself, then told that only the
+// vectors changed: Solver::Changes::vectors_only), then the drift sequence
+void run_bench(bool as_json, std::uint64_t seed) {
+  const ColdTimes cold = time_cold(seed);
+  const SequenceTimes warm = time_sequence(seed, false, qp::Solver::Changes::detect);
+  const SequenceTimes told = time_sequence(seed, false, qp::Solver::Changes::vectors_only);
+  const SequenceTimes drift = time_sequence(seed, true, qp::Solver::Changes::detect);
+  print_bench(as_json, seed, cold, warm, told, drift);
 }
 
 }  // namespace

@@ -337,18 +337,18 @@ void write_bench_qp_problems(const std::filesystem::path& dir, std::uint64_t see
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw RuntimeFailure("cannot create the folder " + dir.string() + ": " + ec.message());
-  const auto write_all = [](const std::filesystem::path& path, int count, auto&& next) {
+  // for_each(f) calls f(index, problem) for each problem of the file, in order
+  const auto write_file = [](const std::filesystem::path& path, auto&& for_each) {
     std::ofstream out(path);
-    for (int k = 0; k < count && out; ++k) write_qp_json(out, next(k));
+    for_each([&out](int, const qp::Problem& p) {
+      if (out) write_qp_json(out, p);
+    });
     if (!out) throw RuntimeFailure("cannot write " + path.string());
   };
-  write_all(dir / "cold.jsonl", cold, [&](int k) { return IkShapedQp(seed + static_cast<std::uint64_t>(k)).problem(); });
+  write_file(dir / "cold.jsonl", [&](auto&& f) { for_each_bench_cold_problem(seed, cold, f); });
   for (const bool drift : {false, true}) {
-    IkShapedQp gen(seed);
-    write_all(dir / (drift ? "drift.jsonl" : "warm.jsonl"), steps, [&](int) {
-      gen.step(drift);
-      return gen.problem();
-    });
+    write_file(dir / (drift ? "drift.jsonl" : "warm.jsonl"),
+               [&](auto&& f) { for_each_bench_sequence_problem(seed, drift, steps, f); });
   }
 }
 

@@ -54,6 +54,26 @@ class IkShapedQp {
   int t_ = 0;
 };
 
+// The problems of `duet bench qp`, in the order it times them (and write_bench_qp_problems writes
+// them): f(k, problem) for the cold problems IkShapedQp(seed + k), k < count.
+template <class F>
+void for_each_bench_cold_problem(std::uint64_t seed, int count, F&& f) {
+  for (int k = 0; k < count; ++k) {
+    const IkShapedQp gen(seed + static_cast<std::uint64_t>(k));
+    f(k, gen.problem());
+  }
+}
+// f(step, problem) along one of its sequences: IkShapedQp(seed), each problem after one
+// step(drift) (the warm sequence without drift, the drift sequence with it).
+template <class F>
+void for_each_bench_sequence_problem(std::uint64_t seed, bool drift, int steps, F&& f) {
+  IkShapedQp gen(seed);
+  for (int step = 0; step < steps; ++step) {
+    gen.step(drift);
+    f(step, gen.problem());
+  }
+}
+
 // The problems `duet bench qp` times, as JSON-lines files in `dir` (created if missing): cold.jsonl
 // (the first `cold` of the cold problems), warm.jsonl and drift.jsonl (the first `steps` of the two
 // sequences), so that another solver can be timed on exactly them. RuntimeFailure naming the path
