@@ -6,7 +6,8 @@ project(duet VERSION 0.1.0 LANGUAGES C CXX)
 # Targets
 #   duet::core  controller, robot model, rigid-body algorithms, QP solver (Eigen + urdfdom only)
 #   duet::sim   the MuJoCo plant, actuator model, renderer (MuJoCo, OSMesa)
-#   duet        the command-line program
+#   duet        the command-line program, in layers (app/CMakeLists.txt): duet_schema and
+#               duet_report (no MuJoCo), duet_runtime (MuJoCo), the command line
 # The target graph enforces SPEC's layering: core never links MuJoCo.
 
 set(CMAKE_CXX_STANDARD 20)
@@ -57,6 +58,16 @@ if(DUET_FUZZ)  # every library instrumented for libFuzzer's coverage, with ASan 
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+
+# A target that must not see MuJoCo (the program's schema and report layers, core's tests) compiles
+# with a mujoco/mujoco.h of its own that stops the build: MuJoCo's headers sit in a default include
+# folder (/usr/include), so leaving out MuJoCo's include path alone would prove nothing.
+set(DUET_NO_MUJOCO_DIR ${CMAKE_CURRENT_BINARY_DIR}/no_mujoco)
+file(WRITE ${DUET_NO_MUJOCO_DIR}/mujoco/mujoco.h
+  "#error \"this target is MuJoCo-free: a header it includes reaches mujoco/mujoco.h\"\n")
+function(duet_without_mujoco target)
+  target_include_directories(${target} BEFORE PRIVATE ${DUET_NO_MUJOCO_DIR})
+endfunction()
 
 # where the program finds the repository's models and scenarios when run from the build tree
 set(DUET_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")

@@ -1,8 +1,8 @@
 // `duet bench cycle`: the time of one full control cycle (model update, QP build, solve,
 // integration, stabilizer) of the 19-DoF QP in `constrained` mode on a recorded trajectory
-// (app/cycle_workload.hpp). Goal: median ≤ 20 µs, p99 ≤ 50 µs. A reference measured in the same
-// run, in alternating blocks (the model update alone: FK + crba + nle at the same states), shows how
-// much of the cycle the rigid-body algorithms take and makes machine noise visible.
+// (app/runtime/cycle_workload.hpp). Goal: median ≤ 20 µs, p99 ≤ 50 µs. A reference measured in the
+// same run, in alternating blocks (the model update alone: FK + crba + nle at the same states),
+// shows how much of the cycle the rigid-body algorithms take and makes machine noise visible.
 
 #include <algorithm>
 #include <chrono>

@@ -1,24 +1,16 @@
 #pragma once
 // The `duet` command's subcommands. Each area of the program adds its own in its own file
-// (app/cmd_<area>.cpp) through one add_*_commands function, called from main.cpp.
+// (app/cli/cmd_<area>.cpp) through one add_*_commands function, called from main.cpp.
 //
-// Exit codes (SPEC §8): 0 success, 1 an expect: line failed, 2 bad usage or bad input,
-// 3 a run-time failure, 130 / 143 interrupted by SIGINT / SIGTERM after finalising outputs.
-// A subcommand's callback stores its code in Commands::exit_code; exceptions thrown from a
-// callback are mapped by main(): duet::InputError -> 2, anything else -> 3.
+// Exit codes: app/runtime/exit_codes.hpp (a run's summary records its own). A subcommand's
+// callback stores its code in Commands::exit_code; exceptions thrown from a callback are mapped by
+// main(): duet::InputError -> 2, anything else -> 3.
 
 #include <CLI/CLI.hpp>
 
-namespace duet::app {
+#include "exit_codes.hpp"
 
-enum ExitCode : int {
-  kExitOk = 0,
-  kExitExpectFailed = 1,
-  kExitBadInput = 2,
-  kExitRuntimeFailure = 3,
-  kExitSigint = 130,
-  kExitSigterm = 143,
-};
+namespace duet::app {
 
 struct Commands {
   CLI::App& root;   // `duet`

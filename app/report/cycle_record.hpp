@@ -7,10 +7,19 @@
 #include <vector>
 
 #include "duet/ik/bimanual_ik.hpp"
-#include "duet/sim/scene_object.hpp"
+#include "duet/sim/scene_data.hpp"
 #include "duet/types.hpp"
 
 namespace duet::app {
+
+// Bits of the log's `fault` column
+enum FaultBit : unsigned {
+  kFaultDropped = 1,     // the sensor packet of this cycle was lost (the last one is used)
+  kFaultNonFinite = 2,   // the reading had a NaN / inf
+  kFaultPush = 4,        // an external force acts on a hand
+  kFaultSkipped = 8,     // the controller skipped this cycle
+  kFaultWeakClamp = 16,  // the weak actuator cut the stabilizer's torque
+};
 
 // the controller's reaction to a cycle's faults (log column `reaction`)
 enum class Reaction : int {

@@ -2,9 +2,15 @@
 
 #include <vector>
 
+#include "summary_figures.hpp"
+
 namespace duet::app {
 
 using json = nlohmann::json;
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  return read_scenario(path, overrides, summary_metrics());
+}
 
 const json* find_figure(const json& summary, const std::string& path) {
   const json* node = &summary;

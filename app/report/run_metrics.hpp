@@ -14,7 +14,8 @@
 #include <vector>
 
 #include "cycle_record.hpp"
-#include "faults.hpp"
+#include "fault_spec.hpp"
+#include "push_monitor.hpp"
 #include "stats.hpp"
 #include "summary_figures.hpp"
 

@@ -20,6 +20,7 @@
 #include "cycle_record.hpp"
 #include "duet/ik/bimanual_ik.hpp"
 #include "duet/ik/stabilizer.hpp"
+#include "duet/sim/scene_object.hpp"
 #include "faults.hpp"
 #include "robot_setup.hpp"
 #include "scenario.hpp"

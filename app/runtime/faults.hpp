@@ -1,6 +1,7 @@
 #pragma once
 // Run-time faults (docs/faults.md): what the sensors, the actuators and the world do wrong during a
-// run, set in a scenario's `faults:` section. The controller's reactions are in closed_loop.cpp:
+// run, set in a scenario's `faults:` section (its data and reader: app/schema/fault_spec.hpp). The
+// controller's reactions are in closed_loop.cpp:
 //
 //   joint sensors  true q, q̇ → + Gaussian noise → delay line (latency) → packet loss (hold last)
 //                  → non-finite bursts → [controller] a non-finite reading is never used: the IK
@@ -10,78 +11,17 @@
 //                  last torque)
 //
 // Everything is sized at construction: nothing here allocates inside the control cycle.
-#include <yaml-cpp/yaml.h>
-
 #include <cstdint>
-#include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "cycle_record.hpp"
 #include "duet/sim/plant.hpp"
 #include "duet/types.hpp"
-#include "yaml_reader.hpp"
+#include "fault_spec.hpp"
 
 namespace duet::app {
-
-// σ of the joint-sensor noise per joint class: torso_*, *_wrist_*, the other arm joints
-struct NoiseByClass {
-  double torso = 0.0, arm = 0.0, wrist = 0.0;
-  bool any() const { return torso > 0.0 || arm > 0.0 || wrist > 0.0; }
-};
-
-struct NonFiniteBurst {
-  double start = 0.0;  // s
-  int cycles = 1;
-  double value = 0.0;  // NaN, +inf or −inf: every joint reading of those cycles
-};
-
-struct WeakActuator {
-  std::vector<std::string> joints;  // QP joint names; empty = every QP joint
-  double scale = 1.0;               // the actuator delivers scale × its T-N curve
-};
-
-struct Push {
-  sim::Hand hand = sim::Hand::right;
-  Vector3d force = Vector3d::Zero();  // N, in the world frame, at the hand frame's origin
-  double start = 0.0, duration = 0.0;  // s
-};
-
-struct SkippedCycles {
-  double start = 0.0;  // s
-  int cycles = 1;
-};
-
-struct FaultSpec {
-  NoiseByClass noise_position;  // rad
-  NoiseByClass noise_velocity;  // rad/s
-  int latency = 0;              // whole control cycles
-  double drop_rate = 0.0;       // probability that a cycle's sensor packet is lost
-  std::vector<NonFiniteBurst> nonfinite;
-  std::vector<WeakActuator> weak;
-  std::vector<Push> pushes;
-  std::vector<SkippedCycles> skips;
-
-  bool any() const {
-    return noise_position.any() || noise_velocity.any() || latency > 0 || drop_rate > 0.0 || !nonfinite.empty() ||
-           !weak.empty() || !pushes.empty() || !skips.empty();
-  }
-  void emit(YAML::Emitter& out) const;  // the resolved `faults:` map
-};
-
-// Reads the `faults:` map at `node` (path "faults") of a run of `duration` s. Throws InputError
-// naming file:line:column and key.
-FaultSpec read_faults(const YamlReader& r, const YAML::Node& node, const std::vector<std::string>& qp_joints,
-                      double duration);
-
-// Bits of the log's `fault` column
-enum FaultBit : unsigned {
-  kFaultDropped = 1,     // the sensor packet of this cycle was lost (the last one is used)
-  kFaultNonFinite = 2,   // the reading had a NaN / inf
-  kFaultPush = 4,        // an external force acts on a hand
-  kFaultSkipped = 8,     // the controller skipped this cycle
-  kFaultWeakClamp = 16,  // the weak actuator cut the stabilizer's torque
-};
 
 // The joint-sensor path: noise, latency, packet loss and non-finite bursts, seeded.
 class SensorChannel {
@@ -127,27 +67,6 @@ class PushFaults {
  private:
   const FaultSpec& spec_;
   int body_[2] = {-1, -1};
-};
-
-// Excursion and recovery of the pushed hand: ‖p_plant − p_ref‖ of that hand around each push.
-class PushMonitor {
- public:
-  explicit PushMonitor(const FaultSpec& spec)
-      : spec_(spec), figures_(spec.pushes.size()), below_since_(spec.pushes.size(), -1.0) {}
-  // t is the time of the sample (after the step); errors per hand, m
-  void sample(double t, double error_right, double error_left);
-  struct Figures {
-    double baseline = 0.0;   // max error over the 0.5 s before the push
-    double excursion = 0.0;  // max error from the push's start until recovery
-    double excursion_time = 0.0;
-    std::optional<double> recovery_time;  // s after the push's end: error back under baseline + 1 mm for 0.1 s
-  };
-  const std::vector<Figures>& figures() const { return figures_; }
-
- private:
-  const FaultSpec& spec_;
-  std::vector<Figures> figures_;
-  std::vector<double> below_since_;  // per push: since when the error is back under its threshold (< 0: not)
 };
 
 // true when t falls in a burst / skip window of cycle k (k counts control cycles from 0)

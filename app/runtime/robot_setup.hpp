@@ -9,14 +9,9 @@
 
 #include "duet/robot_model.hpp"
 #include "duet/sim/plant.hpp"
+#include "home_pose.hpp"
 
 namespace duet::app {
-
-// [torso 3, right arm 8, left arm 8]: the QP's variables, in order.
-const std::vector<std::string>& qp_joint_names();
-
-// Reads a home-pose file (YAML map joint name -> value). Throws InputError with file:line and key.
-std::map<std::string, double> read_home_pose(const std::string& path);
 
 struct RobotSetup {
   std::map<std::string, double> home;

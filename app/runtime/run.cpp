@@ -11,8 +11,8 @@
 #include <fstream>
 
 #include "closed_loop.hpp"
-#include "commands.hpp"
 #include "duet/error.hpp"
+#include "exit_codes.hpp"
 #include "log_columns.hpp"
 #include "phases.hpp"
 #include "robot_setup.hpp"

@@ -2,7 +2,7 @@
 // The scenario's `object:` map (E2): which object the scene holds and its parameters, read strictly
 // with the scenario's YamlReader (file:line:column and key in every error).
 
-#include "duet/sim/scene_object.hpp"
+#include "duet/sim/scene_data.hpp"
 #include "yaml_reader.hpp"
 
 namespace duet::app {

@@ -3,9 +3,8 @@
 #include "object_spec.hpp"
 #include "duet/pose_generator.hpp"
 #include "paths.hpp"
-#include "robot_setup.hpp"
+#include "home_pose.hpp"
 #include "settings_table.hpp"
-#include "summary_figures.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -91,7 +90,8 @@ GeneratorSpec read_generator(const YamlReader& r, const YAML::Node& n, const std
   return g;
 }
 
-Expectation read_expectation(const YamlReader& r, const YAML::Node& n, const std::string& path) {
+Expectation read_expectation(const YamlReader& r, const YAML::Node& n, const std::string& path,
+                             const std::vector<std::string>& known) {
   if (!n.IsScalar()) r.fail(n, path, "expected a string 'METRIC OP VALUE', e.g. 'samples_outside_band.reference == 0'");
   Expectation e;
   e.text = n.Scalar();
@@ -149,7 +149,6 @@ Expectation read_expectation(const YamlReader& r, const YAML::Node& n, const std
   // both names must be figures of summary.json: a typo would otherwise only show after the run
   for (const std::string* name : {&e.metric, &e.rhs_name}) {
     if (name->empty()) continue;
-    const std::vector<std::string>& known = summary_metrics();
     if (std::find(known.begin(), known.end(), *name) != known.end()) continue;
     const std::string group = name->substr(0, name->find('.'));
     std::string near;
@@ -248,7 +247,8 @@ void emit_generator(YAML::Emitter& out, const GeneratorSpec& g) {
 
 }  // namespace
 
-Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+Scenario read_scenario(const std::string& path, const std::vector<std::string>& overrides,
+                       const std::vector<std::string>& figures) {
   YamlReader r = YamlReader::from_file(path);
   for (const std::string& o : overrides) r.apply_override(o);
   const YAML::Node& root = r.root();
@@ -326,7 +326,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 
   if (const YAML::Node e = root["expect"]) {
     if (!e.IsSequence()) r.fail(e, "expect", "expected a list of 'METRIC OP VALUE' strings");
-    for (std::size_t i = 0; i < e.size(); ++i) s.expect.push_back(read_expectation(r, e[i], "expect." + std::to_string(i)));
+    for (std::size_t i = 0; i < e.size(); ++i) s.expect.push_back(read_expectation(r, e[i], "expect." + std::to_string(i), figures));
   }
   return s;
 }

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "duet/ik/bimanual_ik.hpp"
-#include "duet/sim/scene_object.hpp"
-#include "faults.hpp"
+#include "duet/sim/scene_data.hpp"
 #include "duet/types.hpp"
+#include "fault_spec.hpp"
 #include "yaml_reader.hpp"
 
 namespace duet::app {
@@ -79,7 +79,7 @@ inline ik::IKSettings scenario_ik_defaults() {
 }
 
 // The keys of the flat sections (name, seed, duration, model, control, ik, stabilizer, log) are the
-// rows of app/settings_table.cpp, which names the member each sets.
+// rows of app/schema/settings_table.cpp, which names the member each sets.
 struct Scenario {
   std::string file;
   std::string name;
@@ -111,7 +111,10 @@ struct Scenario {
   std::string resolved_yaml() const;
 };
 
-// Reads and checks `path` with the overrides applied. Throws InputError (file:line:column, key).
-Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+// Reads and checks `path` with the overrides applied; `figures` are the summary.json names an
+// expect: line may use (the run's reports know them: load_scenario in app/report/expect.hpp passes
+// summary_metrics()). Throws InputError (file:line:column, key).
+Scenario read_scenario(const std::string& path, const std::vector<std::string>& overrides,
+                       const std::vector<std::string>& figures);
 
 }  // namespace duet::app

@@ -112,7 +112,7 @@ Setting flag(const char* key, bool* (*at)(Scenario&), const char* doc) {
   return st;
 }
 
-// a string; `file`: a data file that must exist (found as app/paths.cpp's data_path finds it)
+// a string; `file`: a data file that must exist (found as app/schema/paths.cpp's data_path finds it)
 Setting text(const char* key, std::string* (*at)(Scenario&), const char* doc, bool file = false) {
   Setting st;
   st.key = key;

@@ -1,5 +1,5 @@
 // One full control cycle (IK step + stabilizer) of the 19-DoF QP in `constrained` mode on the recorded
-// Table I trajectory (app/cycle_workload.hpp), next to its reference in the same binary: the model
+// Table I trajectory (app/runtime/cycle_workload.hpp), next to its reference in the same binary: the model
 // update alone (FK + 2 Jacobians + crba + nle). `duet bench cycle` prints median and p99.
 
 #include <benchmark/benchmark.h>

@@ -1,6 +1,7 @@
-// Run-time faults (app/faults.hpp, docs/faults.md): the sensor channel's latency, packet loss, noise
-// and non-finite bursts against their definitions; the weak actuator's curve; a push's generalized
-// force against MuJoCo's own mj_applyFT at the hand frame; the push monitor; strict reading.
+// Run-time faults (app/runtime/faults.hpp, the section app/schema/fault_spec.hpp, docs/faults.md):
+// the sensor channel's latency, packet loss, noise and non-finite bursts against their definitions;
+// the weak actuator's curve; a push's generalized force against MuJoCo's own mj_applyFT at the hand
+// frame; the push monitor; strict reading.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -13,6 +14,7 @@
 #include "duet/error.hpp"
 #include "duet/sim/plant.hpp"
 #include "faults.hpp"
+#include "push_monitor.hpp"
 #include "yaml_reader.hpp"
 
 namespace duet::app {

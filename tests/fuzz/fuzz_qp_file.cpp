@@ -1,4 +1,4 @@
-// libFuzzer target: the QP problem file reader (app/qp_file.cpp, docs/qp.md). An input is a .json
+// libFuzzer target: the QP problem file reader (app/schema/qp_file.cpp, docs/qp.md). An input is a .json
 // file, and each of its lines is also read as a line of a .jsonl file. The only exception allowed
 // out of the reader is InputError. A problem that reads must write (write_qp_json) and read back to
 // the same problem, and small ones are solved: the solver must return a status, never throw or

@@ -1,4 +1,4 @@
-// libFuzzer target: the scenario reader (app/scenario.cpp over app/yaml_reader.cpp) and its --set
+// libFuzzer target: the scenario reader (app/schema/scenario.cpp over app/schema/yaml_reader.cpp) and its --set
 // overrides. An input is a scenario file; its lines that start with "#set " (YAML comments, so
 // invisible to the parser) are also applied as `--set` overrides. The only exception allowed out of
 // load_scenario is InputError; a scenario that loads must write a resolved YAML that loads again to
@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "duet/error.hpp"
+#include "expect.hpp"
 #include "scenario.hpp"
 
 namespace {

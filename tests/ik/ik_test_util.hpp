@@ -11,9 +11,11 @@
 #include <vector>
 
 #include "duet/robot_model.hpp"
-#include "paths.hpp"
 
 namespace duet::test {
+
+// a file of the source tree's models/ (the IK's tests link core alone, not the program's data_path)
+inline std::string model_file(const std::string& name) { return std::string(DUET_SOURCE_DIR) + "/models/" + name; }
 
 inline const std::vector<std::string>& qp_joints() {
   static const std::vector<std::string> names = {
@@ -26,7 +28,7 @@ inline const std::vector<std::string>& qp_joints() {
 
 inline std::map<std::string, double> home_pose() {
   std::map<std::string, double> pose;
-  const YAML::Node root = YAML::LoadFile(app::data_path("models/home_pose.yaml").string());
+  const YAML::Node root = YAML::LoadFile(model_file("home_pose.yaml"));
   for (const auto& kv : root) pose[kv.first.as<std::string>()] = kv.second.as<double>();
   return pose;
 }
@@ -40,7 +42,7 @@ inline std::map<std::string, double> held_joints() {
 
 inline const RobotModel& duet_model() {
   static const RobotModel model =
-      RobotModel::from_urdf(app::data_path("models/duet.urdf").string(), qp_joints(), held_joints());
+      RobotModel::from_urdf(model_file("duet.urdf"), qp_joints(), held_joints());
   return model;
 }
 

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "duet/error.hpp"
+#include "expect.hpp"
 #include "scenario.hpp"
 
 namespace duet::app {

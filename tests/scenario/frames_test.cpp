@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "expect.hpp"
 #include "frames.hpp"
 #include "robot_setup.hpp"
 #include "scenario.hpp"

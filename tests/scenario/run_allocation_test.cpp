@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "closed_loop.hpp"
+#include "expect.hpp"
 #include "log_columns.hpp"
 #include "malloc_counter.hpp"
 #include "phases.hpp"

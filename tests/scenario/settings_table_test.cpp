@@ -1,4 +1,4 @@
-// The settings table (app/settings_table.hpp): the key reference of docs/scenarios.md is the table's,
+// The settings table (app/schema/settings_table.hpp): the key reference of docs/scenarios.md is the table's,
 // every key can be given by --set and reaches its member, units and enums are converted once,
 // ik.damper reaches the joint-limit damper (32)-(33), and the phase/duration check's tolerance.
 #include <gtest/gtest.h>
@@ -11,6 +11,7 @@
 
 #include "duet/error.hpp"
 #include "duet/ik/bimanual_ik.hpp"
+#include "expect.hpp"
 #include "robot_setup.hpp"
 #include "scenario.hpp"
 #include "settings_table.hpp"
@@ -49,7 +50,7 @@ TEST(SettingsTable, TheReferenceInDocsScenariosIsTheTable) {
   const std::size_t from = doc.find('\n', a) + 1;
   ASSERT_LT(from, b);
   EXPECT_EQ(doc.substr(from, b - from), settings_markdown())
-      << "docs/scenarios.md's key table differs from app/settings_table.cpp: replace it by the output of "
+      << "docs/scenarios.md's key table differs from app/schema/settings_table.cpp: replace it by the output of "
          "`duet validate --keys-markdown`";
 }
 

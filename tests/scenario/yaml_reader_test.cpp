@@ -1,4 +1,4 @@
-// The strict YAML reader (app/yaml_reader.hpp): a quoted scalar left open at the end of the text,
+// The strict YAML reader (app/schema/yaml_reader.hpp): a quoted scalar left open at the end of the text,
 // which yaml-cpp 0.7 reads as closed there, is found and refused with its place and key; anchors and
 // aliases are refused at their place, before anything walks the nodes they would multiply.
 #include <gtest/gtest.h>

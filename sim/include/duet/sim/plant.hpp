@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "duet/actuator.hpp"
+#include "duet/sim/scene_data.hpp"
 #include "duet/types.hpp"
 
 namespace duet::sim {
@@ -44,8 +45,6 @@ struct JointSet {
   std::vector<int> actuator;  // the joint's motor (index into ctrl), -1 when the joint has none
   int size() const { return static_cast<int>(names.size()); }
 };
-
-enum class Hand { right, left };  // right = arm A (primary), left = arm B (secondary)
 
 enum class StepCode {
   ok,
