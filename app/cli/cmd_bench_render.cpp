@@ -71,6 +71,53 @@ void reset(const mjModel* m, mjData* d) {
   mj_forward(m, d);
 }
 
+// the figures of one `duet bench render`
+struct RenderBenchFigures {
+  std::string path;  // the model file
+  sim::RenderOptions options;
+  int steps_per_frame = 0, frames_per_path = 0;
+  std::vector<double> duet_fps, bare_fps;  // per round
+  double ratio = 0.0;                      // median over rounds of bare time / duet time
+  std::vector<std::string> warnings;       // MuJoCo's
+  std::uint64_t checksum = 0;
+};
+
+void print_render_bench(const RenderBenchOptions& o, const RenderBenchFigures& f) {
+  const double fps_duet = median(f.duet_fps), fps_bare = median(f.bare_fps);
+  if (o.json) {
+    nlohmann::json j = {{"benchmark", "render"},
+                        {"model", f.path},
+                        {"width", o.width},
+                        {"height", o.height},
+                        {"camera", f.options.camera.name.empty() ? "free" : o.camera},
+                        {"frames_per_path", f.frames_per_path},
+                        {"rounds", o.rounds},
+                        {"steps_per_frame", f.steps_per_frame},
+                        {"shadows", f.options.shadows},
+                        {"reflections", f.options.reflections},
+                        {"duet_fps", fps_duet},
+                        {"bare_mujoco_fps", fps_bare},
+                        {"ratio", f.ratio},
+                        {"ratio_goal", 0.9},
+                        {"duet_fps_rounds", f.duet_fps},
+                        {"bare_mujoco_fps_rounds", f.bare_fps},
+                        {"mujoco_warnings", f.warnings.size()},
+                        {"checksum", f.checksum}};
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("render %dx%d, camera %s, %s, %d steps per frame, %d frames per path in %d rounds%s%s\n", o.width,
+                o.height, f.options.camera.name.empty() ? "free" : o.camera.c_str(), f.path.c_str(), f.steps_per_frame,
+                f.frames_per_path, o.rounds, o.no_shadows ? ", no shadows" : "",
+                o.no_reflections ? ", no reflections" : "");
+    std::printf("  duet renderer (step, render, markers, text, read, flip, sink): %8.2f frames/s  %7.2f ms/frame\n",
+                fps_duet, 1e3 / fps_duet);
+    std::printf("  bare MuJoCo loop (step, updateScene, render, readPixels):      %8.2f frames/s  %7.2f ms/frame\n",
+                fps_bare, 1e3 / fps_bare);
+    std::printf("  ratio duet / bare (median over rounds): %.3f (goal >= 0.9)\n", f.ratio);
+    if (!f.warnings.empty()) std::printf("  MuJoCo warned %zu times (first: %s)\n", f.warnings.size(), f.warnings[0].c_str());
+  }
+}
+
 int run_render_bench(const RenderBenchOptions& o) {
   sim::install_mujoco_handlers();
   const std::filesystem::path path = data_path(o.model);
@@ -139,47 +186,22 @@ int run_render_bench(const RenderBenchOptions& o) {
     bare_fps.push_back(per_round / t_bare);
     ratios.push_back(t_bare / t_duet);
   }
-  const double fps_duet = median(duet_fps), fps_bare = median(bare_fps), ratio = median(ratios);
-  const auto warnings = sim::take_mujoco_warnings();
-
-  if (o.json) {
-    nlohmann::json j = {{"benchmark", "render"},
-                        {"model", path.string()},
-                        {"width", o.width},
-                        {"height", o.height},
-                        {"camera", render_options.camera.name.empty() ? "free" : o.camera},
-                        {"frames_per_path", per_round * o.rounds},
-                        {"rounds", o.rounds},
-                        {"steps_per_frame", steps_per_frame},
-                        {"shadows", render_options.shadows},
-                        {"reflections", render_options.reflections},
-                        {"duet_fps", fps_duet},
-                        {"bare_mujoco_fps", fps_bare},
-                        {"ratio", ratio},
-                        {"ratio_goal", 0.9},
-                        {"duet_fps_rounds", duet_fps},
-                        {"bare_mujoco_fps_rounds", bare_fps},
-                        {"mujoco_warnings", warnings.size()},
-                        {"checksum", sink.sum + bare_sum}};
-    std::printf("%s\n", j.dump(2).c_str());
-  } else {
-    std::printf("render %dx%d, camera %s, %s, %d steps per frame, %d frames per path in %d rounds%s%s\n", o.width,
-                o.height, render_options.camera.name.empty() ? "free" : o.camera.c_str(), path.c_str(), steps_per_frame,
-                per_round * o.rounds, o.rounds, o.no_shadows ? ", no shadows" : "",
-                o.no_reflections ? ", no reflections" : "");
-    std::printf("  duet renderer (step, render, markers, text, read, flip, sink): %8.2f frames/s  %7.2f ms/frame\n",
-                fps_duet, 1e3 / fps_duet);
-    std::printf("  bare MuJoCo loop (step, updateScene, render, readPixels):      %8.2f frames/s  %7.2f ms/frame\n",
-                fps_bare, 1e3 / fps_bare);
-    std::printf("  ratio duet / bare (median over rounds): %.3f (goal >= 0.9)\n", ratio);
-    if (!warnings.empty()) std::printf("  MuJoCo warned %zu times (first: %s)\n", warnings.size(), warnings[0].c_str());
-  }
+  RenderBenchFigures f{.path = path.string(),
+                       .options = render_options,
+                       .steps_per_frame = steps_per_frame,
+                       .frames_per_path = per_round * o.rounds,
+                       .duet_fps = std::move(duet_fps),
+                       .bare_fps = std::move(bare_fps),
+                       .ratio = median(ratios),
+                       .warnings = sim::take_mujoco_warnings(),
+                       .checksum = sink.sum + bare_sum};
+  print_render_bench(o, f);
   return kExitOk;
 }
 
 }  // namespace
 
-void add_render_commands(Commands& c) {
+void add_bench_render_commands(Commands& c) {
   auto options = std::make_shared<RenderBenchOptions>();
   CLI::App* cmd = c.bench.add_subcommand(
       "render", "Frames per second of duet's off-screen render path against a bare MuJoCo render loop (OSMesa)");

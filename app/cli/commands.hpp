@@ -18,11 +18,13 @@ struct Commands {
   int& exit_code;
 };
 
-void add_qp_commands(Commands& c);     // duet qp solve; duet bench qp
-void add_model_commands(Commands& c);  // duet model check; duet bench rbd
-void add_run_commands(Commands& c);    // duet run; duet render; duet validate
-void add_bench_e1_commands(Commands& c);  // duet bench e1
-void add_render_commands(Commands& c);  // duet bench render
-void add_cycle_commands(Commands& c);   // duet bench cycle
+void add_run_commands(Commands& c);           // duet run
+void add_render_commands(Commands& c);        // duet render
+void add_validate_commands(Commands& c);      // duet validate
+void add_bench_e1_commands(Commands& c);      // duet bench e1
+void add_qp_commands(Commands& c);            // duet qp solve; duet bench qp
+void add_model_commands(Commands& c);         // duet model check; duet bench rbd
+void add_bench_render_commands(Commands& c);  // duet bench render
+void add_bench_cycle_commands(Commands& c);   // duet bench cycle
 
 }  // namespace duet::app

@@ -17,11 +17,13 @@ int main(int argc, char** argv) {
   int exit_code = kExitOk;
   Commands commands{root, bench, exit_code};
   add_run_commands(commands);
+  add_render_commands(commands);
+  add_validate_commands(commands);
   add_bench_e1_commands(commands);
   add_qp_commands(commands);
   add_model_commands(commands);
-  add_render_commands(commands);
-  add_cycle_commands(commands);
+  add_bench_render_commands(commands);
+  add_bench_cycle_commands(commands);
 
   try {
     root.parse(argc, argv);

@@ -121,7 +121,7 @@ void run_cycle_bench(const CycleBenchOptions& o) {
 
 }  // namespace
 
-void add_cycle_commands(Commands& c) {
+void add_bench_cycle_commands(Commands& c) {
   auto o = std::make_shared<CycleBenchOptions>();
   CLI::App& cmd = *c.bench.add_subcommand("cycle", "Time one full control cycle (IK + stabilizer), constrained mode");
   cmd.add_flag("--json", o->json, "print one JSON object of named figures");
