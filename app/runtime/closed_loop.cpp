@@ -8,7 +8,7 @@ ClosedLoop::ClosedLoop(const Scenario& s, RobotSetup& robot)
     : s_(s),
       robot_(robot),
       ik_(robot.model, s.ik),
-      stabilizer_(robot.model, ik::StabilizerGains::uniform(robot.model.nv(), s.stabilizer_omega)),
+      stabilizer_(robot.model, control::StabilizerGains::uniform(robot.model.nv(), s.stabilizer_omega)),
       object_(sim::make_scene_object(s.object, robot.plant)),
       sensors_(s.faults, robot.qp_joints, s.seed, s.ik.dt),
       actuators_(s.faults, robot.qp_joints, robot.model.tau_max(), robot.model.qd_max(), ik_.settings().tn_knee),

@@ -18,8 +18,8 @@
 #include <string>
 
 #include "cycle_record.hpp"
+#include "duet/control/stabilizer.hpp"
 #include "duet/ik/bimanual_ik.hpp"
-#include "duet/ik/stabilizer.hpp"
 #include "duet/sim/scene_object.hpp"
 #include "faults.hpp"
 #include "robot_setup.hpp"
@@ -59,7 +59,7 @@ class ClosedLoop {
   const Scenario& s_;
   RobotSetup& robot_;
   ik::BimanualIK ik_;
-  ik::InverseDynamicsStabilizer stabilizer_;
+  control::InverseDynamicsStabilizer stabilizer_;
   std::unique_ptr<sim::SceneObject> object_;
   SensorChannel sensors_;
   ActuatorFaults actuators_;

@@ -9,8 +9,8 @@
 
 #include <vector>
 
+#include "duet/control/stabilizer.hpp"
 #include "duet/ik/bimanual_ik.hpp"
-#include "duet/ik/stabilizer.hpp"
 #include "duet/robot_model.hpp"
 
 namespace duet::app {
@@ -28,7 +28,7 @@ class CycleWorkload {
 
  private:
   ik::BimanualIK ik_;
-  ik::InverseDynamicsStabilizer stabilizer_;
+  control::InverseDynamicsStabilizer stabilizer_;
   VectorXd q_home_, q_meas_, qd_meas_, tau_;
   std::vector<ik::HandTargets> targets_;
 };

@@ -10,8 +10,8 @@
 #include <numbers>
 
 #include "duet/actuator.hpp"
+#include "duet/control/stabilizer.hpp"
 #include "duet/ik/bimanual_ik.hpp"
-#include "duet/ik/stabilizer.hpp"
 #include "duet/pose_generator.hpp"
 #include "duet/so3.hpp"
 #include "ik_test_util.hpp"
@@ -19,6 +19,8 @@
 namespace duet::ik {
 namespace {
 
+using control::InverseDynamicsStabilizer;
+using control::StabilizerGains;
 using test::duet_model;
 constexpr double kPi = std::numbers::pi;
 

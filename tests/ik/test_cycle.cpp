@@ -9,9 +9,9 @@
 #include <numbers>
 
 #include "duet/actuator.hpp"
+#include "duet/control/stabilizer.hpp"
 #include "duet/error.hpp"
 #include "duet/ik/bimanual_ik.hpp"
-#include "duet/ik/stabilizer.hpp"
 #include "duet/so3.hpp"
 #include "ik_test_util.hpp"
 
@@ -25,6 +25,8 @@ using duet::test::g_counting;
 namespace duet::ik {
 namespace {
 
+using control::InverseDynamicsStabilizer;
+using control::StabilizerGains;
 using test::duet_model;
 constexpr double kPi = std::numbers::pi;
 

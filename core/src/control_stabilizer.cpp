@@ -2,10 +2,10 @@
 #include <cmath>
 
 #include "duet/actuator.hpp"
+#include "duet/control/stabilizer.hpp"
 #include "duet/error.hpp"
-#include "duet/ik/stabilizer.hpp"
 
-namespace duet::ik {
+namespace duet::control {
 
 StabilizerGains StabilizerGains::uniform(int n, double omega) {
   return {VectorXd::Constant(n, omega * omega), VectorXd::Constant(n, 2.0 * omega)};
@@ -44,4 +44,4 @@ void InverseDynamicsStabilizer::compute(const Eigen::Ref<const VectorXd>& q_ref,
   }
 }
 
-}  // namespace duet::ik
+}  // namespace duet::control

@@ -9,7 +9,7 @@
 #include "duet/robot_model.hpp"
 #include "duet/types.hpp"
 
-namespace duet::ik {
+namespace duet::control {
 
 class Stabilizer {
  public:
@@ -48,4 +48,4 @@ class InverseDynamicsStabilizer final : public Stabilizer {
   Eigen::Array<bool, Eigen::Dynamic, 1> saturated_joint_;
 };
 
-}  // namespace duet::ik
+}  // namespace duet::control
