@@ -53,6 +53,14 @@ if(DUET_BUILD_BENCHMARKS)
   endif()
 endif()
 
+# duet_without_mujoco stops a compile that reaches MuJoCo's header (the check the MuJoCo-free layers
+# and test binaries are built under): plant.hpp compiled under it must fail on that header
+add_test(NAME layers.without_mujoco_stops_a_mujoco_include
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${DUET_NO_MUJOCO_DIR} -I${CMAKE_SOURCE_DIR}/sim/include
+    -I${CMAKE_SOURCE_DIR}/core/include -x c++ ${CMAKE_SOURCE_DIR}/sim/include/duet/sim/plant.hpp)
+set_tests_properties(layers.without_mujoco_stops_a_mujoco_include PROPERTIES
+  PASS_REGULAR_EXPRESSION "this target is MuJoCo-free: a header it includes reaches mujoco/mujoco.h")
+
 # scenario regression tests and command-line tests (tests/cli.cmake), E2 force variants (tests/e2.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/e2.cmake)
