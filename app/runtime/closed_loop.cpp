@@ -3,10 +3,20 @@
 #include "duet/ik/measured_pose.hpp"
 
 namespace duet::app {
+namespace {
+
+// The plant's physics step h = Δt / substeps (docs/fidelity.md), set before anything reads it: the
+// scene object sizes its force window by it.
+RobotSetup& with_plant_step(RobotSetup& robot, const Scenario& s) {
+  robot.plant.set_timestep(s.ik.dt / s.substeps);
+  return robot;
+}
+
+}  // namespace
 
 ClosedLoop::ClosedLoop(const Scenario& s, RobotSetup& robot)
     : s_(s),
-      robot_(robot),
+      robot_(with_plant_step(robot, s)),
       ik_(robot.model, s.ik),
       stabilizer_(robot.model, control::StabilizerGains::uniform(robot.model.nv(), s.stabilizer_omega)),
       object_(sim::make_scene_object(s.object, robot.plant)),

@@ -29,7 +29,8 @@ namespace duet::app {
 
 class ClosedLoop {
  public:
-  // `robot` and `scenario` must outlive the loop; the scenario's object is made in `robot`'s plant
+  // `robot` and `scenario` must outlive the loop; the scenario's object is made in `robot`'s plant,
+  // whose physics step becomes dt / substeps
   ClosedLoop(const Scenario& scenario, RobotSetup& robot);
 
   // One control cycle k (t = k dt) towards `targets` (HandTargets::X_des_secondary is ignored while

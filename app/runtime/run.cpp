@@ -106,7 +106,6 @@ MetricsSetup metrics_setup(const Scenario& s, const RobotSetup& robot, const Clo
 RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   // ---- set-up: everything that can be wrong with the input fails here, before the output folder
   RobotSetup robot = RobotSetup::load(s.urdf, s.mjcf, s.home);
-  robot.plant.set_timestep(s.ik.dt / s.substeps);  // one control period of the plant is Δt
   ClosedLoop loop(s, robot);
   PhaseSequencer phases(s, loop);
 

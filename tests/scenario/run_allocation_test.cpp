@@ -29,7 +29,6 @@ TEST(RunCycle, AllocatesNothingOnceSized) {
                                    {"faults.latency=2", "faults.drop_rate=0.05", "faults.noise.position=1e-4",
                                     "faults.push={hand: right, force: [0, 5, 0], start: 0.05, duration: 0.1}"});
   RobotSetup robot = RobotSetup::load(s.urdf, s.mjcf, s.home);
-  robot.plant.set_timestep(s.ik.dt / s.substeps);
   ClosedLoop loop(s, robot);
   PhaseSequencer phases(s, loop);
   MetricsSetup ms;
