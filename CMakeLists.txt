@@ -37,6 +37,7 @@ if(DUET_NATIVE_ARCH)
 endif()
 
 include(GNUInstallDirs)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/DuetLibrary.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
@@ -59,7 +60,7 @@ if(DUET_FUZZ)  # every library instrumented for libFuzzer's coverage, with ASan 
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# A target that must not see MuJoCo (the program's schema and report layers, core's tests) compiles
+# A target that must not see MuJoCo (duet::core, the program's schema and report layers, core's tests) compiles
 # with a mujoco/mujoco.h of its own that stops the build: MuJoCo's headers sit in a default include
 # folder (/usr/include), so leaving out MuJoCo's include path alone would prove nothing.
 set(DUET_NO_MUJOCO_DIR ${CMAKE_CURRENT_BINARY_DIR}/no_mujoco)
