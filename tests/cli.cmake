@@ -106,3 +106,6 @@ foreach(name e1_tracking_constrained e1_tracking_task e2_tension_constrained e2_
             ${DUET_SCENARIO_RUNS}/convergence_${name} 0.0005 0.05 ${force_tolerance})
   set_tests_properties(fidelity.convergence_${name} PROPERTIES LABELS "slow" TIMEOUT 1800)
 endforeach()
+
+# the size rules of docs/architecture.md: no source file over 600 lines, no function over 100
+add_test(NAME style.sizes COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check_sizes.py ${CMAKE_SOURCE_DIR})
