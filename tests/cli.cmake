@@ -52,6 +52,10 @@ duet_scenario_variant(e1_constrained_push e1_tracking_constrained.yaml duration=
 # 5 control cycles lost: the plant holds the last torque
 duet_scenario_variant(e1_constrained_skipped_cycles e1_tracking_constrained.yaml duration=23
   "faults.skip={start: 10, cycles: 5}" "expect.4=faults.skipped_cycles == 5")
+# the plant heavier than the controller's model: every link 10 % heavier and 0.5 kg in each hand,
+# the whole 103 s, the scenario's own claim at the plant (docs/faults.md, docs/fidelity.md)
+duet_scenario_variant(e1_constrained_model_error e1_tracking_constrained.yaml
+  "faults.model_error={mass_scale: 1.1, payload: 0.5}")
 # and their log rows carry no QP figures of the cycle before
 add_test(NAME cli.skipped_cycles_log
   COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/skipped_cycles_log.sh $<TARGET_FILE:duet>

@@ -5,10 +5,12 @@
 namespace duet::app {
 namespace {
 
-// The plant's physics step h = Δt / substeps (docs/fidelity.md), set before anything reads it: the
-// scene object sizes its force window by it.
-RobotSetup& with_plant_step(RobotSetup& robot, const Scenario& s) {
+// The plant as the run has it, before anything reads it: its physics step h = Δt / substeps
+// (docs/fidelity.md; the scene object sizes its force window by it) and the model error of
+// faults.model_error (docs/faults.md).
+RobotSetup& prepare_plant(RobotSetup& robot, const Scenario& s) {
   robot.plant.set_timestep(s.ik.dt / s.substeps);
+  apply_model_error(s.faults.model_error, robot.qp_set, robot.plant);
   return robot;
 }
 
@@ -16,7 +18,7 @@ RobotSetup& with_plant_step(RobotSetup& robot, const Scenario& s) {
 
 ClosedLoop::ClosedLoop(const Scenario& s, RobotSetup& robot)
     : s_(s),
-      robot_(with_plant_step(robot, s)),
+      robot_(prepare_plant(robot, s)),
       ik_(robot.model, s.ik),
       stabilizer_(robot.model, control::StabilizerGains::uniform(robot.model.nv(), s.stabilizer_omega)),
       object_(sim::make_scene_object(s.object, robot.plant)),

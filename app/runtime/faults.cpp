@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "duet/actuator.hpp"
 
@@ -14,7 +16,47 @@ double class_sigma(const NoiseByClass& n, const std::string& joint) {
   return n.arm;
 }
 
+// the mass scale of a body: that of the nearest QP joint on its path to the root, 1 without one
+double mass_scale(const ModelError& e, const mjModel& m, const std::vector<std::string>& qp, int body) {
+  for (int b = body; b > 0; b = m.body_parentid[b]) {
+    for (int j = m.body_jntadr[b]; j >= 0 && j < m.body_jntadr[b] + m.body_jntnum[b]; ++j) {
+      const char* name = mj_id2name(&m, mjOBJ_JOINT, j);
+      if (!name || std::find(qp.begin(), qp.end(), name) == qp.end()) continue;
+      const std::string joint(name);
+      if (joint.rfind("torso_", 0) == 0) return e.mass_torso;
+      if (joint.find("_wrist_") != std::string::npos) return e.mass_wrist;
+      return e.mass_arm;
+    }
+  }
+  return 1.0;
+}
+
 }  // namespace
+
+void apply_model_error(const ModelError& e, const sim::JointSet& qp_joints, sim::Plant& plant) {
+  if (!e.any()) return;
+  mjModel& m = plant.mutable_model();
+  for (int b = 1; b < m.nbody; ++b) {
+    const double s = mass_scale(e, m, qp_joints.names, b);
+    m.body_mass[b] *= s;
+    for (int k = 0; k < 3; ++k) m.body_inertia[3 * b + k] *= s;
+  }
+  // a point mass at the hand body's centre of mass: its mass grows, its inertia about that centre not
+  m.body_mass[m.site_bodyid[plant.site_id(sim::Hand::right)]] += e.payload_right;
+  m.body_mass[m.site_bodyid[plant.site_id(sim::Hand::left)]] += e.payload_left;
+  for (const int dof : qp_joints.dof_adr) {
+    m.dof_frictionloss[dof] *= e.friction_scale;
+    m.dof_damping[dof] *= e.damping_scale;
+  }
+  // mj_setConst recomputes the derived constants (subtree masses, inverse weights) at qpos0 in the
+  // data it is given: the state is kept and restored around it
+  mjData& d = plant.mutable_data();
+  const std::vector<mjtNum> qpos(d.qpos, d.qpos + m.nq), qvel(d.qvel, d.qvel + m.nv);
+  mj_setConst(&m, &d);
+  std::copy(qpos.begin(), qpos.end(), d.qpos);
+  std::copy(qvel.begin(), qvel.end(), d.qvel);
+  plant.forward();
+}
 
 bool in_window(double start, int cycles, std::int64_t k, double dt) {
   const auto first = static_cast<std::int64_t>(std::llround(start / dt));

@@ -69,6 +69,13 @@ class PushFaults {
   int body_[2] = {-1, -1};
 };
 
+// faults.model_error on the plant, before the run: its mjModel's link masses and inertias scaled
+// per class, the payloads added, the QP joints' friction loss and damping scaled; then MuJoCo's
+// derived constants (mj_setConst) and the state (mj_forward) follow. The controller's model is not
+// touched. The class of a body is that of the nearest QP joint between it and the root
+// (class_of_joint); a body with none (the base, the wheels) keeps its mass.
+void apply_model_error(const ModelError& e, const sim::JointSet& qp_joints, sim::Plant& plant);
+
 // true when t falls in a burst / skip window of cycle k (k counts control cycles from 0)
 bool in_window(double start, int cycles, std::int64_t k, double dt);
 

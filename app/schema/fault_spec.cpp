@@ -22,20 +22,28 @@ std::vector<T> read_list(const YamlReader& r, const YAML::Node& node, const std:
   return out;
 }
 
+// a number for every member, or a map {name: number} of some of them; `members` pairs each name
+// with where it goes
+void read_per_name(const YamlReader& r, const YAML::Node& parent, const std::string& path, const char* key,
+                   const std::vector<std::pair<const char*, double*>>& members, double lo, double hi) {
+  const YAML::Node node = parent[key];
+  if (!node) return;
+  if (node.IsScalar()) {
+    const double v = r.number(parent, path, key, *members.front().second, lo, hi);
+    for (const auto& [name, member] : members) *member = v;
+    return;
+  }
+  const std::string p = YamlReader::join(path, key);
+  std::vector<std::string> names;
+  for (const auto& [name, member] : members) names.emplace_back(name);
+  r.check_map(node, p, names);
+  for (const auto& [name, member] : members) *member = r.number(node, p, name, *member, lo, hi);
+}
+
 NoiseByClass read_noise(const YamlReader& r, const YAML::Node& parent, const std::string& path, const char* key,
                         double max) {
   NoiseByClass n;
-  const YAML::Node node = parent[key];
-  if (!node) return n;
-  const std::string p = YamlReader::join(path, key);
-  if (node.IsScalar()) {
-    n.torso = n.arm = n.wrist = r.number(parent, path, key, 0.0, 0.0, max);
-    return n;
-  }
-  r.check_map(node, p, {"torso", "arm", "wrist"});
-  n.torso = r.number(node, p, "torso", 0.0, 0.0, max);
-  n.arm = r.number(node, p, "arm", 0.0, 0.0, max);
-  n.wrist = r.number(node, p, "wrist", 0.0, 0.0, max);
+  read_per_name(r, parent, path, key, {{"torso", &n.torso}, {"arm", &n.arm}, {"wrist", &n.wrist}}, 0.0, max);
   return n;
 }
 
@@ -46,6 +54,17 @@ void emit_noise(YAML::Emitter& out, const char* key, const NoiseByClass& n) {
 }
 
 std::string value_name(double v) { return std::isnan(v) ? "nan" : v > 0 ? "inf" : "-inf"; }
+
+ModelError read_model_error(const YamlReader& r, const YAML::Node& node, const std::string& path) {
+  ModelError e;
+  r.check_map(node, path, {"mass_scale", "payload", "friction_scale", "damping_scale"});
+  read_per_name(r, node, path, "mass_scale", {{"torso", &e.mass_torso}, {"arm", &e.mass_arm}, {"wrist", &e.mass_wrist}},
+                0.1, 10.0);
+  read_per_name(r, node, path, "payload", {{"right", &e.payload_right}, {"left", &e.payload_left}}, 0.0, 20.0);
+  e.friction_scale = r.number(node, path, "friction_scale", 1.0, 0.0, 100.0);
+  e.damping_scale = r.number(node, path, "damping_scale", 1.0, 0.0, 100.0);
+  return e;
+}
 
 }  // namespace
 
@@ -63,7 +82,8 @@ FaultSpec read_faults(const YamlReader& r, const YAML::Node& node, const std::ve
     return t;
   };
   const std::string path = "faults";
-  r.check_map(node, path, {"noise", "latency", "drop_rate", "nonfinite", "weak_actuator", "push", "skip"});
+  r.check_map(node, path, {"noise", "latency", "drop_rate", "nonfinite", "weak_actuator", "push", "skip", "model_error"});
+  if (const YAML::Node n = node["model_error"]) f.model_error = read_model_error(r, n, "faults.model_error");
   if (const YAML::Node n = node["noise"]) {
     r.check_map(n, "faults.noise", {"position", "velocity"});
     f.noise_position = read_noise(r, n, "faults.noise", "position", 0.1);
@@ -169,6 +189,15 @@ void FaultSpec::emit(YAML::Emitter& out) const {
     out << YAML::Flow << YAML::BeginMap << YAML::Key << "start" << YAML::Value << s.start << YAML::Key << "cycles"
         << YAML::Value << s.cycles << YAML::EndMap;
   out << YAML::EndSeq;
+  const ModelError& e = model_error;
+  out << YAML::Key << "model_error" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "mass_scale" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "torso"
+      << YAML::Value << e.mass_torso << YAML::Key << "arm" << YAML::Value << e.mass_arm << YAML::Key << "wrist"
+      << YAML::Value << e.mass_wrist << YAML::EndMap;
+  out << YAML::Key << "payload" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "right" << YAML::Value
+      << e.payload_right << YAML::Key << "left" << YAML::Value << e.payload_left << YAML::EndMap;
+  out << YAML::Key << "friction_scale" << YAML::Value << e.friction_scale << YAML::Key << "damping_scale"
+      << YAML::Value << e.damping_scale << YAML::EndMap;
   out << YAML::EndMap;
 }
 

@@ -20,6 +20,21 @@ struct NoiseByClass {
   bool any() const { return torso > 0.0 || arm > 0.0 || wrist > 0.0; }
 };
 
+// faults.model_error: the plant's model is not the controller's (the controller keeps the URDF's).
+// Link masses and inertias scaled per class of the joint that moves them (torso_*, the other arm
+// joints, *_wrist_* and the hand below it; the base, wheels and their links keep theirs), a payload
+// mass in each hand (a point mass at the hand body's centre of mass), the QP joints' friction loss
+// and damping scaled.
+struct ModelError {
+  double mass_torso = 1.0, mass_arm = 1.0, mass_wrist = 1.0;
+  double payload_right = 0.0, payload_left = 0.0;  // kg
+  double friction_scale = 1.0, damping_scale = 1.0;
+  bool any() const {
+    return mass_torso != 1.0 || mass_arm != 1.0 || mass_wrist != 1.0 || payload_right != 0.0 || payload_left != 0.0 ||
+           friction_scale != 1.0 || damping_scale != 1.0;
+  }
+};
+
 struct NonFiniteBurst {
   double start = 0.0;  // s
   int cycles = 1;
@@ -51,10 +66,11 @@ struct FaultSpec {
   std::vector<WeakActuator> weak;
   std::vector<Push> pushes;
   std::vector<SkippedCycles> skips;
+  ModelError model_error;
 
   bool any() const {
     return noise_position.any() || noise_velocity.any() || latency > 0 || drop_rate > 0.0 || !nonfinite.empty() ||
-           !weak.empty() || !pushes.empty() || !skips.empty();
+           !weak.empty() || !pushes.empty() || !skips.empty() || model_error.any();
   }
   void emit(YAML::Emitter& out) const;  // the resolved `faults:` map
 };

@@ -14,6 +14,7 @@
 #include "duet/error.hpp"
 #include "duet/sim/plant.hpp"
 #include "faults.hpp"
+#include "home_pose.hpp"
 #include "push_monitor.hpp"
 #include "yaml_reader.hpp"
 
@@ -242,6 +243,79 @@ TEST(ReadFaults, TheResolvedMapReadsBackTheSame) {
   EXPECT_EQ(g.pushes[0].force, Vector3d(1, 2, 3));
   ASSERT_EQ(g.skips.size(), 1u);
   EXPECT_EQ(g.skips[0].cycles, 2);
+}
+
+TEST(ReadFaults, ModelErrorReadsBackAndRefusesBadValues) {
+  const FaultSpec f = parse(
+      "faults:\n  model_error: {mass_scale: 1.1, payload: {right: 0.5}, friction_scale: 2, damping_scale: 0.5}\n");
+  EXPECT_TRUE(f.any());
+  EXPECT_EQ(f.model_error.mass_torso, 1.1);
+  EXPECT_EQ(f.model_error.mass_wrist, 1.1);
+  EXPECT_EQ(f.model_error.payload_right, 0.5);
+  EXPECT_EQ(f.model_error.payload_left, 0.0);
+  EXPECT_EQ(f.model_error.friction_scale, 2.0);
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "faults" << YAML::Value;
+  f.emit(out);
+  out << YAML::EndMap;
+  const FaultSpec g = parse(out.c_str());
+  EXPECT_EQ(g.model_error.mass_arm, 1.1);
+  EXPECT_EQ(g.model_error.payload_right, 0.5);
+  EXPECT_EQ(g.model_error.damping_scale, 0.5);
+  EXPECT_FALSE(parse("faults: {latency: 1}").model_error.any());
+  EXPECT_NE(parse_error("faults:\n  model_error: {mass_scale: 0}").find("faults.model_error.mass_scale"),
+            std::string::npos);
+  EXPECT_NE(parse_error("faults:\n  model_error: {mass_scale: {torso: -1}}").find("faults.model_error.mass_scale.torso"),
+            std::string::npos);
+  EXPECT_NE(parse_error("faults:\n  model_error: {payload: {middle: 1}}").find("middle"), std::string::npos);
+  EXPECT_NE(parse_error("faults:\n  model_error: {inertia: 2}").find("inertia"), std::string::npos);
+}
+
+// MuJoCo's own subtree masses (mj_setConst, from its body masses) against the scaling asked for
+TEST(ModelError, ThePlantCarriesTheScaledMassesAndThePayloads) {
+  const std::string scene = DUET_SOURCE_DIR "/models/duet_scene.xml";
+  sim::Plant nominal = sim::Plant::load(scene);
+  const sim::JointSet qp = nominal.joints(qp_joint_names());
+  const mjModel& m0 = nominal.model();
+  const auto body_of = [&](const char* joint) { return m0.jnt_bodyid[mj_name2id(&m0, mjOBJ_JOINT, joint)]; };
+  const int base = body_of("torso_yaw") > 0 ? m0.body_parentid[body_of("torso_yaw")] : 0;
+  const int torso = body_of("torso_yaw"), shoulder = body_of("r_shoulder_yaw"), wrist = body_of("r_wrist_pitch");
+  const auto subtree = [](const sim::Plant& p, int b) { return p.model().body_subtreemass[b]; };
+
+  {  // every class 1.1 and 0.5 kg in each hand: the robot gains 10 % of all that hangs on the torso, plus 1 kg
+    sim::Plant plant = sim::Plant::load(scene);
+    const std::vector<double> qpos(plant.data().qpos, plant.data().qpos + plant.model().nq);
+    ModelError e;
+    e.mass_torso = e.mass_arm = e.mass_wrist = 1.1;
+    e.payload_right = e.payload_left = 0.5;
+    apply_model_error(e, qp, plant);
+    EXPECT_NEAR(subtree(plant, base), subtree(nominal, base) + 0.1 * subtree(nominal, torso) + 1.0, 1e-9);
+    EXPECT_NEAR(subtree(plant, wrist), 1.1 * subtree(nominal, wrist) + 0.5, 1e-9);
+    for (int i = 0; i < plant.model().nq; ++i) EXPECT_EQ(plant.data().qpos[i], qpos[static_cast<std::size_t>(i)]);
+  }
+  {  // the arm class alone doubled: the right arm's subtree gains what lies between shoulder and wrist
+    sim::Plant plant = sim::Plant::load(scene);
+    ModelError e;
+    e.mass_arm = 2.0;
+    apply_model_error(e, qp, plant);
+    EXPECT_NEAR(subtree(plant, wrist), subtree(nominal, wrist), 1e-12);
+    EXPECT_NEAR(subtree(plant, shoulder), 2.0 * subtree(nominal, shoulder) - subtree(nominal, wrist), 1e-9);
+    EXPECT_NEAR(plant.model().body_inertia[3 * shoulder + 1], 2.0 * m0.body_inertia[3 * shoulder + 1], 1e-15);
+  }
+  {  // friction and damping of the QP joints, not of the held ones
+    sim::Plant plant = sim::Plant::load(scene);
+    ModelError e;
+    e.friction_scale = 3.0;
+    e.damping_scale = 0.5;
+    apply_model_error(e, qp, plant);
+    const int elbow = m0.jnt_dofadr[mj_name2id(&m0, mjOBJ_JOINT, "r_elbow_pitch")];
+    const int finger = m0.jnt_dofadr[mj_name2id(&m0, mjOBJ_JOINT, "r_index_mcp")];
+    ASSERT_GT(m0.dof_frictionloss[elbow], 0.0);
+    EXPECT_EQ(plant.model().dof_frictionloss[elbow], 3.0 * m0.dof_frictionloss[elbow]);
+    EXPECT_EQ(plant.model().dof_damping[elbow], 0.5 * m0.dof_damping[elbow]);
+    EXPECT_EQ(plant.model().dof_damping[finger], m0.dof_damping[finger]);
+    EXPECT_EQ(subtree(plant, base), subtree(nominal, base));
+  }
 }
 
 }  // namespace
