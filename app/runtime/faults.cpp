@@ -10,11 +10,14 @@
 namespace duet::app {
 namespace {
 
-double class_sigma(const NoiseByClass& n, const std::string& joint) {
-  if (joint.rfind("torso_", 0) == 0) return n.torso;
-  if (joint.find("_wrist_") != std::string::npos) return n.wrist;
-  return n.arm;
+// the value of a controller joint's class: torso_*, *_wrist_*, the other arm joints
+double of_class(const std::string& joint, double torso, double arm, double wrist) {
+  if (joint.rfind("torso_", 0) == 0) return torso;
+  if (joint.find("_wrist_") != std::string::npos) return wrist;
+  return arm;
 }
+
+double class_sigma(const NoiseByClass& n, const std::string& joint) { return of_class(joint, n.torso, n.arm, n.wrist); }
 
 // the mass scale of a body: that of the nearest QP joint on its path to the root, 1 without one
 double mass_scale(const ModelError& e, const mjModel& m, const std::vector<std::string>& qp, int body) {
@@ -22,10 +25,7 @@ double mass_scale(const ModelError& e, const mjModel& m, const std::vector<std::
     for (int j = m.body_jntadr[b]; j >= 0 && j < m.body_jntadr[b] + m.body_jntnum[b]; ++j) {
       const char* name = mj_id2name(&m, mjOBJ_JOINT, j);
       if (!name || std::find(qp.begin(), qp.end(), name) == qp.end()) continue;
-      const std::string joint(name);
-      if (joint.rfind("torso_", 0) == 0) return e.mass_torso;
-      if (joint.find("_wrist_") != std::string::npos) return e.mass_wrist;
-      return e.mass_arm;
+      return of_class(name, e.mass_torso, e.mass_arm, e.mass_wrist);
     }
   }
   return 1.0;

@@ -4,6 +4,7 @@
 
 #include "duet/error.hpp"
 #include "duet/ik/bimanual_ik.hpp"
+#include "duet/ik/measured_pose.hpp"
 #include "duet/so3.hpp"
 
 namespace duet::ik {
@@ -231,7 +232,7 @@ void BimanualIK::reset(const Eigen::Ref<const VectorXd>& q0) {
   report_.margin = margin();
 }
 
-Vector6d BimanualIK::margin() const { return (d_ - d_low()).cwiseMin(d_high() - d_); }
+Vector6d BimanualIK::margin() const { return band_margin(d_, d_low(), d_high()); }
 
 void BimanualIK::update_relative_pose() {
   forward_kinematics(model_, data_, q_ref_, qd_ref_);
