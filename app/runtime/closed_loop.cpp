@@ -25,6 +25,7 @@ ClosedLoop::ClosedLoop(const Scenario& s, RobotSetup& robot)
       sensors_(s.faults, robot.qp_joints, s.seed, s.ik.dt),
       actuators_(s.faults, robot.qp_joints, robot.model.tau_max(), robot.model.qd_max(), ik_.settings().tn_knee),
       pushes_(s.faults, robot.plant) {
+  stabilizer_.set_friction_compensation(s.stabilizer_friction_compensation);
   ik_.reset(robot.q_home_qp);
   const int n = robot.model.nv();
   for (VectorXd* v : {&q_, &qd_, &q_true_, &qd_true_, &q_good_, &qd_good_, &rec_.tau, &rec_.q_ref, &rec_.q_plant})

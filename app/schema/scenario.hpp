@@ -96,6 +96,7 @@ struct Scenario {
   ik::IKSettings ik = scenario_ik_defaults();
   int substeps = 1;                // plant steps per control cycle (plant timestep = ik.dt / substeps)
   double stabilizer_omega = 30.0;  // rad/s: Kp = ω², Kd = 2ω
+  bool stabilizer_friction_compensation = true;  // + D q̇_ref + F tanh(q̇_ref / v_f)
 
   GeneratorSpec trajectory;
   std::vector<PhaseSpec> phases;

@@ -280,6 +280,8 @@ std::vector<Setting> ik_constraint_rows() {
                 "ik.damper.xi", 1, [](Scenario& s) { return &s.ik.xi; }, [](Scenario& s) { return &s.ik.joint_xi; }),
       numbers("ik.joint_limits.qdd_max", 1, [](Scenario& s) { return &s.ik.qdd_max; }, 1e-3, 1e6, "rad/s²",
               "|q̈| cap, intersected with the damper's bounds (docs/controller.md)", 1.0, "off"),
+      flag("ik.joint_limits.speed", [](Scenario& s) { return &s.ik.joint_speed_limits; },
+           "|q̇ + q̈Δt| ≤ (1 − headroom) q̇_max in the bounds: the reference within the actuators' speed"),
       numbers("ik.slack_weight", 1, [](Scenario& s) { return &s.ik.slack_weight; }, 1e-6, 1e12, "",
               "ρ: weight of the band's slack in the relaxed QP of an infeasible cycle"),
       numbers("ik.hold_damping", 1, [](Scenario& s) { return &s.ik.hold_damping; }, 0.0, 1e4, "1/s",
@@ -301,6 +303,8 @@ std::vector<Setting> qp_and_other_rows() {
                    "scans of one constraint matrix in double before its float copy is built"),
       numbers("stabilizer.omega", 1, [](Scenario& s) { return &s.stabilizer_omega; }, 0.0, 1e3, "rad/s",
               "torque stabilizer: K_p = ω², K_d = 2ω"),
+      flag("stabilizer.friction_compensation", [](Scenario& s) { return &s.stabilizer_friction_compensation; },
+           "feed the URDF's joint damping and dry friction forward on q̇_ref (docs/controller.md)"),
       integer<int>("log.every", [](Scenario& s) { return &s.log_every; }, 1, 1e6, "write every N-th control cycle to log.csv"),
   };
 }

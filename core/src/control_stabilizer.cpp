@@ -35,6 +35,10 @@ void InverseDynamicsStabilizer::compute(const Eigen::Ref<const VectorXd>& q_ref,
   // Fig. 3(c): τ = M(q)(q̈_ref + K_p(q_ref − q) + K_d(q̇_ref − q̇)) + h(q, q̇), measured q, q̇
   a_ = qdd_ref + gains_.Kp.cwiseProduct(q_ref - q) + gains_.Kd.cwiseProduct(qd_ref - qd);
   rnea(model_, data_, q, qd, a_);
+  // the passive torques the URDF states and the rigid-body model leaves out, on the reference speed
+  if (friction_compensation_)
+    data_.tau += model_.damping().cwiseProduct(qd_ref) +
+                 model_.friction().cwiseProduct((qd_ref.array() / kFrictionVelocity).tanh().matrix());
   // saturation by the T-N curve at the measured q̇; a NaN command becomes 0 (never sent on)
   torque_limits(model_.tau_max(), model_.qd_max(), c_, qd, tau_low_, tau_high_);
   for (Eigen::Index i = 0; i < tau.size(); ++i) {

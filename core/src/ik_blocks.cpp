@@ -99,11 +99,17 @@ ConstraintBlocks builtin_blocks(const RobotModel& model, const IKSettings& s, in
 
 // ---- joint limits (32)-(33) ---------------------------------------------------------------------
 
-JointLimitBlock::JointLimitBlock(const RobotModel& model) : bounds_(model.q_low(), model.q_high()) {}
+JointLimitBlock::JointLimitBlock(const RobotModel& model)
+    : bounds_(model.q_low(), model.q_high()), qd_max_(model.qd_max()) {}
 
 void JointLimitBlock::configure(const IKSettings& s) {
   set_damper(bounds_, s.joint_omega_n, s.joint_xi, s);
   bounds_.qdd_max = s.qdd_max;
+  // the speed at which the planned T-N curve, (1 − h) of the actuator's, gives no more torque
+  if (s.joint_speed_limits)
+    bounds_.qd_limit = (1.0 - s.tn_headroom) * qd_max_;
+  else
+    bounds_.qd_limit.resize(0);
 }
 
 void JointLimitBlock::compute(const CycleState& state, BlockSlice out, CycleReport& /*report*/) {

@@ -47,7 +47,11 @@ void JointLimitBounds::compute(const Eigen::Ref<const VectorXd>& q, const Eigen:
     bool conflict = false;
     const DamperBounds b =
         damper_with_lookahead(q[i], qd[i], q_low_[i], q_high_[i], omega_n, xi, lookahead, dt, conflict);
-    const double lower = std::max(b.lower, -qdd_max), upper = std::min(b.upper, qdd_max);
+    double lower = std::max(b.lower, -qdd_max), upper = std::min(b.upper, qdd_max);
+    if (qd_limit.size() > 0) {  // |q̇ + q̈Δt| ≤ q̇_limit
+      lower = std::max(lower, (-qd_limit[i] - qd[i]) / dt);
+      upper = std::min(upper, (qd_limit[i] - qd[i]) / dt);
+    }
     lower_[i] = lower <= upper ? lower : b.lower;
     upper_[i] = lower <= upper ? upper : b.upper;
   }

@@ -204,6 +204,8 @@ RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector
   model.q_high_.setConstant(nv, kInf);
   model.tau_max_.setConstant(nv, kInf);
   model.qd_max_.setConstant(nv, kInf);
+  model.damping_.setZero(nv);
+  model.friction_.setZero(nv);
 
   // ---- depth-first walk: each link gets (body, X_BL); active joints open new bodies ----
   struct Visit {
@@ -253,6 +255,10 @@ RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector
         if (joint.limits->effort > 0.0) model.tau_max_[i] = joint.limits->effort;
         if (joint.limits->velocity > 0.0) model.qd_max_[i] = joint.limits->velocity;
       }
+      if (joint.dynamics) {
+        model.damping_[i] = joint.dynamics->damping;
+        model.friction_[i] = joint.dynamics->friction;
+      }
       stack.push_back({child, static_cast<int>(model.bodies_.size()) - 1, Transform{}});
     }
   }
@@ -265,6 +271,8 @@ const VectorXd& RobotModel::q_low() const { return q_low_; }
 const VectorXd& RobotModel::q_high() const { return q_high_; }
 const VectorXd& RobotModel::tau_max() const { return tau_max_; }
 const VectorXd& RobotModel::qd_max() const { return qd_max_; }
+const VectorXd& RobotModel::damping() const { return damping_; }
+const VectorXd& RobotModel::friction() const { return friction_; }
 
 bool RobotModel::has_frame(const std::string& name) const { return frame_ids_.count(name) > 0; }
 

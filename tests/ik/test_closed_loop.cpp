@@ -88,6 +88,9 @@ Stats run_sine(const IKSettings& settings, const SineRun& run) {
   const Isometry3d X_c = ik.X_ref_primary();
 
   InverseDynamicsStabilizer stabilizer(m, StabilizerGains::uniform(m.nv(), 60.0), settings.tn_knee);
+  // this plant has no joint damping or friction: nothing for the stabilizer to feed forward (the
+  // MuJoCo plant has them, and the E1 scenario variants check the feed-forward there)
+  stabilizer.set_friction_compensation(false);
   RobotData check(m), plant_data(m);
   RelativePoseKinematics measured(m, m.frame_id(settings.frame_primary), m.frame_id(settings.frame_secondary));
   measured.set_R_star(ik.relative_target().linear());

@@ -113,6 +113,48 @@ TEST(JointLimits, BoundsAreTheDamperOfEquations32And33) {
   EXPECT_LT((jl.upper() - upper).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+// the speed bound: q̈ keeps the next sample's speed q̇ + q̈Δt within ±q̇_limit, intersected with the
+// damper; where the two do not meet the damper (the position limit) wins
+TEST(JointLimits, SpeedBoundKeepsTheNextSampleWithinTheLimit) {
+  const RobotModel& m = duet_model();
+  test::Random rnd(25);
+  JointLimitBounds jl(m.q_low(), m.q_high());
+  jl.lookahead = false;
+  jl.qd_limit = 0.85 * m.qd_max();
+  int binding = 0, damper_wins = 0;
+  for (int sample = 0; sample < 50; ++sample) {
+    const VectorXd q = rnd.q(m), qd = rnd.vector(m.nv(), 4.0);
+    jl.compute(q, qd);
+    const double w = jl.omega_n, xi = jl.xi, dt = jl.dt;
+    for (int i = 0; i < m.nv(); ++i) {
+      const double d_lo = w * w * (m.q_low()[i] - q[i]) - 2 * xi * w * qd[i];
+      const double d_hi = w * w * (m.q_high()[i] - q[i]) - 2 * xi * w * qd[i];
+      const double v_lo = (-jl.qd_limit[i] - qd[i]) / dt, v_hi = (jl.qd_limit[i] - qd[i]) / dt;
+      const double lo = std::max(d_lo, v_lo), hi = std::min(d_hi, v_hi);
+      if (lo <= hi) {
+        EXPECT_DOUBLE_EQ(jl.lower()[i], lo) << i;
+        EXPECT_DOUBLE_EQ(jl.upper()[i], hi) << i;
+        // at either bound the next speed is within the limit
+        EXPECT_LE(std::abs(qd[i] + jl.upper()[i] * dt), std::max(std::abs(qd[i]), jl.qd_limit[i]) + 1e-12);
+        EXPECT_LE(std::abs(qd[i] + jl.lower()[i] * dt), std::max(std::abs(qd[i]), jl.qd_limit[i]) + 1e-12);
+        binding += (v_lo > d_lo) || (v_hi < d_hi);
+      } else {
+        EXPECT_DOUBLE_EQ(jl.lower()[i], d_lo) << i;
+        EXPECT_DOUBLE_EQ(jl.upper()[i], d_hi) << i;
+        ++damper_wins;
+      }
+    }
+  }
+  EXPECT_GT(binding, 50);  // the speed bound did bind on many joints
+  EXPECT_GE(damper_wins, 0);
+  // off: the damper alone
+  jl.qd_limit.resize(0);
+  const VectorXd q = rnd.q(m), qd = rnd.vector(m.nv(), 4.0);
+  jl.compute(q, qd);
+  const VectorXd lower = jl.omega_n * jl.omega_n * (m.q_low() - q) - 2 * jl.xi * jl.omega_n * qd;
+  EXPECT_LT((jl.lower() - lower).cwiseAbs().maxCoeff(), 1e-12);
+}
+
 TEST(TorqueSpeed, RowsReproduceInverseDynamics) {
   // A q̈ + h = τ from core's RNEA, and the bounds are the T-N curve shifted by h
   const RobotModel& m = duet_model();

@@ -108,6 +108,32 @@ TEST(Stabilizer, SaturatedJointsAreThoseClampedToTheirCurve) {
   EXPECT_LT(clamped, m.nv());  // not every joint
 }
 
+// the feed-forward of the URDF's passive torques: with it on, τ grows by exactly D q̇_ref +
+// F tanh(q̇_ref / v_f) (unsaturated); the model carries the URDF's values (the sim test
+// CoreModelHasMujocosJointDampingAndFriction checks them against MuJoCo's)
+TEST(Stabilizer, FeedsTheUrdfDampingAndFrictionForward) {
+  const RobotModel& m = duet_model();
+  ASSERT_GT(m.damping().minCoeff(), 0.0);
+  ASSERT_GT(m.friction().maxCoeff(), 0.0);
+  InverseDynamicsStabilizer stabilizer(m, StabilizerGains::uniform(m.nv(), 100.0));
+  EXPECT_TRUE(stabilizer.friction_compensation());  // on by default
+  test::Random rnd(31);
+  const VectorXd q = test::home_q(), zero = VectorXd::Zero(m.nv());
+  VectorXd qd_ref = rnd.vector(m.nv(), 0.05), tau_on(m.nv()), tau_off(m.nv());
+  qd_ref[3] = 0.0;  // through zero the friction term vanishes
+  const VectorXd q_ref = q + rnd.vector(m.nv(), 1e-3);
+  stabilizer.compute(q_ref, qd_ref, zero, q, qd_ref, tau_on);
+  ASSERT_FALSE(stabilizer.saturated());
+  stabilizer.set_friction_compensation(false);
+  stabilizer.compute(q_ref, qd_ref, zero, q, qd_ref, tau_off);
+  for (int i = 0; i < m.nv(); ++i) {
+    const double expected = m.damping()[i] * qd_ref[i] +
+                            m.friction()[i] * std::tanh(qd_ref[i] / InverseDynamicsStabilizer::kFrictionVelocity);
+    EXPECT_NEAR(tau_on[i] - tau_off[i], expected, 1e-12) << i;
+  }
+  EXPECT_DOUBLE_EQ(tau_on[3], tau_off[3] + 0.0);
+}
+
 TEST(Cycle, RunTimeSwitchesKeepReferenceContinuous) {
   // mode, bimanual state, tolerance and spring switched between cycles: q_ref and q̇_ref continue
   // from where they were (the cycle only integrates), the band holds at every sample in constrained

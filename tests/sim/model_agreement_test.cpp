@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "duet/robot_model.hpp"
 #include "duet/sim/plant.hpp"
 
 namespace duet::sim {
@@ -171,6 +172,24 @@ TEST(ModelFiles, MujocoJointsHaveTheUrdfAxesLimitsAndDynamics) {
     ++checked;
   }
   EXPECT_EQ(checked, 34);
+}
+
+// what the stabilizer feeds forward (RobotModel::damping(), friction()) is what MuJoCo applies
+TEST(ModelFiles, CoreModelHasMujocosJointDampingAndFriction) {
+  const ModelPtr model = load_model(kScene);
+  const mjModel* m = model.get();
+  const std::vector<std::string> joints(kActuated.begin() + 2, kActuated.begin() + 22);  // torso to left wrist
+  const RobotModel core = RobotModel::from_urdf(kUrdf, joints);
+  ASSERT_EQ(core.nv(), 20);
+  for (int i = 0; i < core.nv(); ++i) {
+    SCOPED_TRACE(core.joint_names()[i]);
+    const int id = mj_name2id(m, mjOBJ_JOINT, core.joint_names()[i].c_str());
+    ASSERT_GE(id, 0);
+    EXPECT_DOUBLE_EQ(core.damping()[i], m->dof_damping[m->jnt_dofadr[id]]);
+    EXPECT_DOUBLE_EQ(core.friction()[i], m->dof_frictionloss[m->jnt_dofadr[id]]);
+  }
+  EXPECT_GT(core.damping().minCoeff(), 0.0);
+  EXPECT_GT(core.friction().maxCoeff(), 0.0);
 }
 
 TEST(ModelFiles, MujocoBodiesHaveTheUrdfMassesAndInertias) {

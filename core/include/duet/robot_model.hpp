@@ -45,6 +45,10 @@ class RobotModel {
   const VectorXd& q_high() const;
   const VectorXd& tau_max() const;   // effort
   const VectorXd& qd_max() const;    // velocity
+  // the joints' passive torques, from the URDF (<dynamics damping friction>): −damping·q̇ and a
+  // dry friction of magnitude up to `friction` (N·m·s/rad, N·m); 0 where the URDF gives none
+  const VectorXd& damping() const;
+  const VectorXd& friction() const;
 
   Vector3d gravity{0.0, 0.0, -9.81};
 
@@ -86,7 +90,7 @@ class RobotModel {
   std::vector<Body> bodies_;
   std::vector<Frame> frames_;
   std::map<std::string, int> frame_ids_;
-  VectorXd q_low_, q_high_, tau_max_, qd_max_;
+  VectorXd q_low_, q_high_, tau_max_, qd_max_, damping_, friction_;
 };
 
 struct RobotData {

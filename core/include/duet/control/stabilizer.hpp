@@ -4,6 +4,8 @@
 //
 //   InverseDynamicsStabilizer:
 //     τ = M(q) (q̈_ref + K_p (q_ref − q) + K_d (q̇_ref − q̇)) + h(q, q̇),   q, q̇ measured,
+//       + D q̇_ref + F tanh(q̇_ref / v_f)     the URDF's joint damping and dry friction, fed forward
+//                                            (duet's addition; off = Fig. 3(c) literally)
 //     saturated by the T-N curve at the measured q̇:  τ_low(q̇) ≤ τ ≤ τ_high(q̇).
 
 #include "duet/robot_model.hpp"
@@ -35,6 +37,11 @@ class InverseDynamicsStabilizer final : public Stabilizer {
                const Eigen::Ref<const VectorXd>& qdd_ref, const Eigen::Ref<const VectorXd>& q,
                const Eigen::Ref<const VectorXd>& qd, Eigen::Ref<VectorXd> tau) override;
   void set_gains(const StabilizerGains& gains);
+  // feed the model's joint damping D and dry friction F forward (docs/controller.md, "Stabilizer")
+  void set_friction_compensation(bool on) { friction_compensation_ = on; }
+  bool friction_compensation() const { return friction_compensation_; }
+  // v_f: the speed over which the friction feed-forward turns round, smooth through q̇_ref = 0
+  static constexpr double kFrictionVelocity = 0.01;  // rad/s
   const StabilizerGains& gains() const { return gains_; }
   // joint i's torque was clamped to the T-N curve in the last compute(); some joint's was
   bool saturated(Eigen::Index i) const { return saturated_joint_[i]; }
@@ -44,6 +51,7 @@ class InverseDynamicsStabilizer final : public Stabilizer {
   const RobotModel& model_;
   RobotData data_;
   StabilizerGains gains_;
+  bool friction_compensation_ = true;
   VectorXd c_, a_, tau_low_, tau_high_;
   Eigen::Array<bool, Eigen::Dynamic, 1> saturated_joint_;
 };

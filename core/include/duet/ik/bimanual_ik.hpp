@@ -92,6 +92,9 @@ struct IKSettings {
   double joint_omega_n = 20.0, joint_xi = 1.0;
   // |q̈| cap (rad/s²): keeps d̈ nearly constant over a step (docs/controller.md); ∞ = off
   double qdd_max = std::numeric_limits<double>::infinity();
+  // |q̇_ref + q̈Δt| ≤ (1 − tn_headroom) q̇_max in the simple bounds: the reference never outruns the
+  // actuators' T-N curve, which only brakes beyond q̇_max (docs/controller.md, "Joint speed")
+  bool joint_speed_limits = true;
   // T-N (34)-(35)
   bool torque_speed = true;
   bool torque_include_h = true;  // false: the paper's literal I q̈

@@ -65,6 +65,7 @@ class JointLimitBlock final : public ConstraintBlock {
 
  private:
   JointLimitBounds bounds_;
+  VectorXd qd_max_;  // the actuators' rated speed (URDF velocity)
 };
 
 // The built-in blocks in their row order, the band first (BimanualIK drives its target); a new

@@ -67,6 +67,10 @@ class JointLimitBounds {
   // |q̈| ≤ qdd_max (duet's addition, docs/controller.md), intersected with the damper's interval;
   // where they do not meet the damper wins (the position limits are hard)
   double qdd_max = std::numeric_limits<double>::infinity();
+  // the speed limit of the T-N curve as a bound on the next sample (duet's addition,
+  // docs/controller.md "Joint speed"): |q̇ + q̈Δt| ≤ qd_limit, per joint; empty = off. Like the cap
+  // it yields to the position damper where the two do not meet
+  VectorXd qd_limit;
   void compute(const Eigen::Ref<const VectorXd>& q, const Eigen::Ref<const VectorXd>& qd);
   const VectorXd& lower() const { return lower_; }
   const VectorXd& upper() const { return upper_; }
