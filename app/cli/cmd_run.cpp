@@ -44,8 +44,10 @@ void add_run_commands(Commands& c) {
     if (!args->quiet) {
       std::fprintf(stderr, "%s: %s in %s\n", s.name.c_str(),
                    r.exit_code == 0 ? "pass" : r.exit_code == 1 ? "FAIL" : "stopped", r.out_dir.c_str());
-      for (const auto& v : sm["verdict"])
+      for (const auto& v : sm["verdict"]) {
         std::fprintf(stderr, "  [%s] %s\n", v["pass"].get<bool>() ? "pass" : "FAIL", v["expect"].get<std::string>().c_str());
+        if (v.contains("note")) std::fprintf(stderr, "         %s\n", v["note"].get<std::string>().c_str());
+      }
       if (!sm["failure"].is_null()) std::fprintf(stderr, "  failure: %s\n", sm["failure"].get<std::string>().c_str());
     }
     c.exit_code = r.exit_code;

@@ -53,6 +53,7 @@ struct CycleRecord {
   qp::Status qp_status = qp::Status::Invalid;
   ik::CycleOutcome outcome = ik::CycleOutcome::Solved;
   int iterations = 0, active = 0;  // active rows + bounds
+  Vector6d band_slack = Vector6d::Zero();  // the band rows' slack of a relaxed cycle (CycleReport)
   double solve_us = 0.0, cycle_us = 0.0;
 
   unsigned fault = 0;  // FaultBit flags

@@ -1,5 +1,7 @@
 #include "expect.hpp"
 
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "summary_figures.hpp"
@@ -24,6 +26,36 @@ const json* find_figure(const json& summary, const std::string& path) {
     start = dot + 1;
   }
 }
+
+namespace {
+
+// A failed line about the band, in a run whose band the IK relaxed: why, in the verdict's words —
+// which axes the relaxed cycles moved and how far the reference went outside
+std::string relaxation_note(const json& summary, const std::string& metric) {
+  const bool about_band = metric.rfind("samples_outside_band", 0) == 0 || metric.rfind("relative_error", 0) == 0;
+  const json* relaxed = find_figure(summary, "qp.relaxed_cycles");
+  const json* by_axis = find_figure(summary, "qp.relaxed_cycles_by_axis");
+  const json* outside = find_figure(summary, "relative_error.reference.max_outside");
+  if (!about_band || !relaxed || !relaxed->is_number_integer() || relaxed->get<long long>() == 0 || !by_axis ||
+      !outside || by_axis->size() != 6 || outside->size() != 6)
+    return {};
+  static const char* axes[] = {"x", "y", "z", "rx", "ry", "rz"};
+  std::string note = "the band was relaxed on " + std::to_string(relaxed->get<long long>()) +
+                     " infeasible cycles (joint limits, T-N and the band could not all hold):";
+  char buf[96];
+  for (std::size_t i = 0; i < 6; ++i) {
+    const long long n = (*by_axis)[i].get<long long>();
+    if (n == 0) continue;
+    const double out = (*outside)[i].get<double>();
+    std::snprintf(buf, sizeof buf, " %s on %lld, reference up to %.3g %s outside;", axes[i], n,
+                  i < 3 ? out * 1e3 : out, i < 3 ? "mm" : "deg");
+    note += buf;
+  }
+  note.back() = '.';
+  return note;
+}
+
+}  // namespace
 
 bool evaluate_expectations(const Scenario& s, json& summary) {
   const auto lookup = [&](const std::string& path) { return find_figure(summary, path); };
@@ -85,6 +117,7 @@ bool evaluate_expectations(const Scenario& s, json& summary) {
       }
     }
     line["pass"] = pass;
+    if (!pass && note.empty()) note = relaxation_note(summary, e.metric);
     if (!note.empty()) line["note"] = note;
     all = all && pass;
     verdict.push_back(line);

@@ -43,6 +43,11 @@ std::vector<LogColumns> log_columns(const LogLayout& layout) {
          log.value(r.skipped ? -1 : static_cast<int>(r.outcome));
          log.value(r.skipped ? 0 : r.iterations);
          log.value(r.skipped ? -1 : r.active);
+       }},
+      // a relaxed cycle's slack on each band row (m/s², rad/s² of d̈), 0 when solved
+      {six("slack"), [](R r, L log) {
+         if (r.skipped) log.values(Vector6d::Zero());
+         else log.values(r.band_slack);
        }}};
   if (layout.timing)
     t.push_back({{"qp_solve_us", "cycle_us"}, [](R r, L log) {

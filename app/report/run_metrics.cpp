@@ -38,6 +38,26 @@ json saturated_by_joint(const RunMetrics& m) {
   return by_joint;
 }
 
+// the stabilizer's chatter: the RMS of the torque's second difference over the run, as a fraction of
+// the joint's rated torque, for the joint where it is largest (−1: no joint, or too short a run)
+Eigen::Index chatter_joint(const RunMetrics& m) {
+  const RunMetrics::Totals& t = m.totals();
+  if (t.chatter_samples == 0 || t.chatter_sq.size() == 0) return -1;
+  Eigen::Index worst = 0;
+  (t.chatter_sq.array() / m.setup().tau_max.array().square()).maxCoeff(&worst);
+  return worst;
+}
+double chatter(const RunMetrics& m) {
+  const Eigen::Index j = chatter_joint(m);
+  if (j < 0) return 0.0;
+  const RunMetrics::Totals& t = m.totals();
+  return std::sqrt(t.chatter_sq[j] / static_cast<double>(t.chatter_samples)) / m.setup().tau_max[j];
+}
+json chatter_joint_name(const RunMetrics& m) {
+  const Eigen::Index j = chatter_joint(m);
+  return j < 0 ? json(nullptr) : json(m.setup().joint_names[static_cast<std::size_t>(j)]);
+}
+
 json push_list(const RunMetrics& m) {
   json pj = json::array();
   for (std::size_t i = 0; i < m.faults().pushes.size(); ++i) {
@@ -104,6 +124,12 @@ const Figure kFigures[] = {
      [](const RunMetrics& m) { return report_units(m.totals().max_err_ref); }},
     {"relative_error.plant.max_abs", When::always, true,
      [](const RunMetrics& m) { return report_units(m.totals().max_err_plant); }},
+    // how far outside the band, per axis (0: never): what a relaxed cycle cost at the reference, and
+    // the plant's excess over the band (its claims: band + the stabilizer's tracking error)
+    {"relative_error.reference.max_outside", When::always, true,
+     [](const RunMetrics& m) { return report_units(m.totals().max_outside_ref); }},
+    {"relative_error.plant.max_outside", When::always, true,
+     [](const RunMetrics& m) { return report_units(m.totals().max_outside_plant); }},
     {"samples_outside_band.reference", When::always, true, [](const RunMetrics& m) { return json(m.totals().outside_ref); }},
     {"samples_outside_band.plant", When::always, true, [](const RunMetrics& m) { return json(m.totals().outside_plant); }},
     {"qp.solve_us.median", When::always, true, [](const RunMetrics& m) { return json(m.totals().solve_us.quantile(0.5)); }},
@@ -115,6 +141,14 @@ const Figure kFigures[] = {
     {"qp.infeasible_cycles", When::always, true,
      [](const RunMetrics& m) { return json(m.totals().relaxed + m.totals().held); }},
     {"qp.relaxed_cycles", When::always, true, [](const RunMetrics& m) { return json(m.totals().relaxed); }},
+    // which band rows the relaxed cycles moved, and by how much at most (m/s², rad/s² of d̈)
+    {"qp.relaxed_cycles_by_axis", When::always, true, [](const RunMetrics& m) { return json(m.totals().relaxed_by_axis); }},
+    {"qp.band_slack.max_abs", When::always, true,
+     [](const RunMetrics& m) {
+       json a = json::array();
+       for (int i = 0; i < 6; ++i) a.push_back(m.totals().max_band_slack[i]);
+       return a;
+     }},
     {"qp.held_cycles", When::always, true, [](const RunMetrics& m) { return json(m.totals().held); }},
     {"qp.max_iterations", When::always, true, [](const RunMetrics& m) { return json(m.totals().max_iterations); }},
     {"tracking.primary_rms_position", When::always, true,
@@ -128,6 +162,8 @@ const Figure kFigures[] = {
      [](const RunMetrics& m) { return json(std::max(0.0, m.totals().max_q_violation_plant)); }},
     {"stabilizer.saturated_cycles", When::always, true, [](const RunMetrics& m) { return json(m.totals().saturated_cycles); }},
     {"stabilizer.saturated_cycles_by_joint", When::always, false, saturated_by_joint},
+    {"stabilizer.chatter", When::always, true, [](const RunMetrics& m) { return json(chatter(m)); }},
+    {"stabilizer.chatter_joint", When::always, false, chatter_joint_name},
     {"resources.peak_rss_mb", When::always, true, [](const RunMetrics&) { return json(peak_rss_mb()); }},
     {"interrupted", When::always, true, [](const RunMetrics& m) { return json(m.totals().interrupted); }},
     {"faults.latency_cycles", When::faults, true, [](const RunMetrics& m) { return json(m.faults().latency); }},
@@ -213,6 +249,8 @@ const std::vector<std::string>& summary_metrics() {
 RunMetrics::RunMetrics(MetricsSetup setup, const FaultSpec& faults)
     : setup_(std::move(setup)), faults_(faults), push_monitor_(faults) {
   m_.saturated_by_joint.assign(setup_.joint_names.size(), 0);
+  const auto n = static_cast<Eigen::Index>(setup_.joint_names.size());
+  for (VectorXd* v : {&m_.chatter_sq, &m_.tau_1, &m_.tau_2}) v->setZero(n);
   m_.spring_commanded = setup_.spring_f;
 }
 
@@ -225,7 +263,11 @@ void RunMetrics::add(const CycleRecord& r) {
   m.weak_clamped_cycles += (r.fault & kFaultWeakClamp) != 0;
   m.skipped_cycles += r.skipped;
   m.push_cycles += (r.fault & kFaultPush) != 0;
-  if (!r.complete) return;
+  if (!r.complete) {
+    m.tau_history = 0;
+    return;
+  }
+  add_chatter(r);
 
   if (r.saturated) {
     ++m.saturated_cycles;
@@ -245,9 +287,14 @@ void RunMetrics::add(const CycleRecord& r) {
     m.max_err_plant = m.max_err_plant.cwiseMax(r.err_plant.cwiseAbs());
     m.outside_ref += r.margin_ref.minCoeff() < 0.0;
     m.outside_plant += r.margin_plant.minCoeff() < 0.0;
+    m.max_outside_ref = m.max_outside_ref.cwiseMax(-r.margin_ref);
+    m.max_outside_plant = m.max_outside_plant.cwiseMax(-r.margin_plant);
   }
   if (r.solved()) {
     m.relaxed += r.outcome == ik::CycleOutcome::Relaxed;
+    if (r.outcome == ik::CycleOutcome::Relaxed)
+      for (int i = 0; i < 6; ++i) m.relaxed_by_axis[static_cast<std::size_t>(i)] += r.band_slack[i] != 0.0;
+    m.max_band_slack = m.max_band_slack.cwiseMax(r.band_slack.cwiseAbs());
     m.held += r.outcome == ik::CycleOutcome::Held;
     m.max_iterations = std::max(m.max_iterations, r.iterations);
     m.solve_us.add(r.solve_us);
@@ -261,6 +308,23 @@ void RunMetrics::add(const CycleRecord& r) {
   push_monitor_.sample(r.t, (r.X_A.translation() - r.X_ref_A.translation()).norm(),
                        (r.X_B.translation() - r.X_ref_B.translation()).norm());
   ++m.cycles;
+}
+
+void RunMetrics::add_chatter(const CycleRecord& r) {
+  // the torque's second difference: O(τ̈ Δt²) on a smooth command, of the order of τ itself when the
+  // loop chatters at the control rate (a skipped or failed cycle restarts the count)
+  T& m = m_;
+  if (r.skipped || r.tau.size() != m.tau_1.size()) {
+    m.tau_history = 0;
+    return;
+  }
+  if (m.tau_history == 2) {
+    m.chatter_sq.array() += (r.tau - 2.0 * m.tau_1 + m.tau_2).array().square();
+    ++m.chatter_samples;
+  }
+  m.tau_2 = m.tau_1;
+  m.tau_1 = r.tau;
+  m.tau_history = std::min(m.tau_history + 1, 2);
 }
 
 void RunMetrics::finish(double wall_s, bool interrupted, const sim::ObjectFigures* object) {

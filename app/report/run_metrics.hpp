@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -27,6 +28,7 @@ struct MetricsSetup {
   std::optional<std::string> object_type;  // the scene object, if any
   std::vector<std::string> joint_names;    // QP joints, for the saturation counts
   VectorXd q_low, q_high;                  // joint limits
+  VectorXd tau_max;                        // the actuators' rated torques (chatter's scale)
   Vector6d tolerance = Vector6d::Zero();   // Δd of the band
   Vector6d spring_f = Vector6d::Zero();    // the commanded spring force before any phase
 };
@@ -49,12 +51,22 @@ class RunMetrics {
     Vector6d max_err_ref = Vector6d::Zero(), max_err_plant = Vector6d::Zero();
     std::int64_t outside_ref = 0, outside_plant = 0;  // samples outside the band, bimanual on
     std::int64_t relaxed = 0, held = 0;
+    // the relaxed cycles per band axis (the axis's slack ≠ 0), the largest |slack| per axis, and how
+    // far outside the band the reference and the plant went per axis (0 = never outside)
+    std::array<std::int64_t, 6> relaxed_by_axis{};
+    Vector6d max_band_slack = Vector6d::Zero();
+    Vector6d max_outside_ref = Vector6d::Zero(), max_outside_plant = Vector6d::Zero();
     int max_iterations = 0;
     LogHistogram solve_us, cycle_us;
     double sq_track = 0.0;  // Σ ‖p_A − p_des,A‖²
     double max_q_violation_ref = 0.0, max_q_violation_plant = 0.0;
     std::int64_t saturated_cycles = 0;             // the stabilizer's torque hit the T-N curve
     std::vector<std::int64_t> saturated_by_joint;  // ... on joint i
+    // chatter: Σ (τ_k − 2τ_{k−1} + τ_{k−2})² per joint over `chatter_samples` runs of three
+    // consecutive completed cycles, and the two torques before
+    VectorXd chatter_sq, tau_1, tau_2;
+    std::int64_t chatter_samples = 0;
+    int tau_history = 0;  // completed cycles in a row, up to 2
     std::int64_t dropped_packets = 0, nonfinite_readings = 0, safe_hold_cycles = 0, skipped_cycles = 0;
     std::int64_t weak_clamped_cycles = 0, push_cycles = 0;
     LogHistogram object_force;  // N, over the measured phases
@@ -71,6 +83,7 @@ class RunMetrics {
   const PushMonitor& pushes() const { return push_monitor_; }
 
  private:
+  void add_chatter(const CycleRecord& r);
   MetricsSetup setup_;
   const FaultSpec& faults_;
   PushMonitor push_monitor_;

@@ -110,6 +110,7 @@ const CycleRecord& ClosedLoop::step(std::int64_t k, const ik::HandTargets& targe
   rec_.qp_status = rep.status;
   rec_.outcome = rep.outcome;
   rec_.iterations = rep.iterations;
+  rec_.band_slack = rep.band_slack;
   rec_.active = rep.active_rows + rep.active_bounds;
   rec_.solve_us = rep.solve_time_us;
   rec_.cycle_us = rep.cycle_time_us;

@@ -96,6 +96,7 @@ MetricsSetup metrics_setup(const Scenario& s, const RobotSetup& robot, const Clo
   m.joint_names = robot.model.joint_names();
   m.q_low = robot.model.q_low();
   m.q_high = robot.model.q_high();
+  m.tau_max = robot.model.tau_max();
   m.tolerance = loop.ik().settings().delta_d;
   m.spring_f = loop.ik().settings().spring_f;
   return m;

@@ -313,6 +313,7 @@ CycleReport& BimanualIK::begin_report() {
   r.margin = margin();
   r.iterations = 0;
   r.max_slack = 0.0;
+  r.band_slack.setZero();
   r.relaxed_status = qp::Status::Invalid;
   return r;
 }
@@ -351,6 +352,9 @@ const CycleReport& BimanualIK::step(const HandTargets& desired) {
       qdd_ref_ = rel.x.head(n_);
       r.max_slack = 0.0;  // ‖s‖∞ (a scalar loop: GCC 12 warns on Eigen's AVX-512 max over a dynamic tail)
       for (Eigen::Index i = n_; i < rel.x.size(); ++i) r.max_slack = std::max(r.max_slack, std::abs(rel.x[i]));
+      // blocks_[0] is the band; inactive, its free rows leave their slack at 0
+      const BlockPlace& band = layout_.places()[0];
+      if (band.slack >= 0) r.band_slack = rel.x.segment<6>(n_ + band.slack);
       r.outcome = CycleOutcome::Relaxed;
       r.active_rows = rel.active_rows;
       r.active_bounds = rel.active_bounds;

@@ -266,10 +266,25 @@ TEST(Cycle, InfeasibleQPIsRelaxedAndRecovers) {
   EXPECT_EQ(r.relaxed_status, qp::Status::Optimal);
   EXPECT_GT(r.max_slack, 1.0);
   EXPECT_TRUE(ik.qdd_ref().allFinite());
+  // per axis: the most on x, the axis the spring pulls (T-N couples the others), and each is what
+  // its row of the relaxed QP was moved by: l ≤ (C q̈)_i + s_i ≤ u, at l where s_i > 0 (the row's
+  // lower side moved), at u where s_i < 0
+  EXPECT_DOUBLE_EQ(r.band_slack.cwiseAbs().maxCoeff(), r.max_slack);
+  EXPECT_DOUBLE_EQ(r.band_slack[0], r.max_slack);
+  const qp::Problem& p = ik.problem();
+  for (int i = 0; i < 6; ++i) {
+    const double row = p.C.row(i).dot(ik.qdd_ref()), s = r.band_slack[i];
+    const double tol = 1e-6 * std::max({1.0, std::abs(p.l[i]), std::abs(p.u[i])});
+    EXPECT_GE(row + s, p.l[i] - tol) << i;
+    EXPECT_LE(row + s, p.u[i] + tol) << i;
+    if (s > tol) EXPECT_NEAR(row + s, p.l[i], tol) << i;
+    if (s < -tol) EXPECT_NEAR(row + s, p.u[i], tol) << i;
+  }
   ik.set_spring(Vector6d::Zero(), Vector6d::Constant(1e3));
   int solved = 0;
   for (int k = 0; k < 500; ++k) solved += ik.step(circle(X_home, 0.0, 0.0)).outcome == CycleOutcome::Solved;
   EXPECT_EQ(solved, 500);
+  EXPECT_TRUE(ik.report().band_slack.isZero());  // a solved cycle has none
 }
 
 TEST(Cycle, NaNTargetIsHeldNeverEmitted) {

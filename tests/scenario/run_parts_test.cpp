@@ -67,8 +67,9 @@ TEST(LogColumns, EveryRowHasTheHeadersCellsInEveryLayout) {
   for (const bool timing : {false, true})
     for (const bool object : {false, true}) {
       const auto log = log_one({joints, timing, object}, record_for(3));
-      // t, phase, 10 groups of six, 4 QP figures, fault and reaction, τ, the timing and the object
-      const std::size_t expected = 2 + 60 + 4 + 2 + 3 + (timing ? 2 : 0) + (object ? 7 : 0);
+      // t, phase, 10 groups of six, 4 QP figures, the band's six slacks, fault and reaction, τ, the
+      // timing and the object
+      const std::size_t expected = 2 + 60 + 4 + 6 + 2 + 3 + (timing ? 2 : 0) + (object ? 7 : 0);
       EXPECT_EQ(log.first.size(), expected) << timing << object;
       EXPECT_EQ(log.second.size(), log.first.size()) << timing << object;
       std::size_t names = 0;
@@ -86,6 +87,7 @@ TEST(LogColumns, EachValueLandsUnderItsName) {
   r.fault = kFaultDropped | kFaultPush;
   r.reaction = Reaction::hold_last;
   r.iterations = 7;
+  r.band_slack[2] = 0.375;
   r.object.force = 12.5;
   r.object.torn = true;
   const auto log = log_one({{"a", "b", "c"}, false, true}, r);
@@ -97,6 +99,8 @@ TEST(LogColumns, EachValueLandsUnderItsName) {
   EXPECT_EQ(cell(log, "fault"), "5");
   EXPECT_EQ(cell(log, "reaction"), "1");
   EXPECT_EQ(cell(log, "qp_iterations"), "7");
+  EXPECT_EQ(cell(log, "slack_z"), "0.375");
+  EXPECT_EQ(cell(log, "slack_rx"), "0");
   EXPECT_EQ(cell(log, "tau_b"), "2");
   EXPECT_EQ(cell(log, "obj_force"), "12.5");
   EXPECT_EQ(cell(log, "obj_torn"), "1");

@@ -132,6 +132,9 @@ struct CycleReport {
   int active_rows = 0;     // of the QP that gave q̈
   int active_bounds = 0;
   double max_slack = 0.0;  // ‖s‖∞ of the slack QP
+  // the band's share of s in a relaxed cycle, per axis [x y z rx ry rz]: how far each row of
+  // (21)-(22) was moved (m/s², rad/s² of d̈; > 0: the row's lower side, < 0: its upper); 0 otherwise
+  Vector6d band_slack = Vector6d::Zero();
   int lookahead_conflicts = 0;
   double solve_time_us = 0.0;  // the QP solve(s), steady_clock
   double cycle_time_us = 0.0;  // the whole step()

@@ -1,0 +1,108 @@
+// The run figures that say how a run went beyond pass/fail, from synthetic cycle records whose
+// answers are known in closed form: the stabilizer's chatter (the torque's second difference), the
+// relaxation per band axis, how far outside the band reference and plant went, and the verdict's
+// note when a band claim fails in a run whose band was relaxed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "expect.hpp"
+#include "run_metrics.hpp"
+
+namespace duet::app {
+namespace {
+
+using json = nlohmann::json;
+
+MetricsSetup two_joints() {
+  MetricsSetup s;
+  s.scenario = "synthetic";
+  s.mode = "constrained";
+  s.joint_names = {"a", "b"};
+  s.q_low = VectorXd::Constant(2, -1.0);
+  s.q_high = VectorXd::Constant(2, 1.0);
+  s.tau_max = (VectorXd(2) << 100.0, 10.0).finished();
+  s.tolerance << 0.015, 0.015, 0.015, 0.035, 0.035, 0.035;
+  return s;
+}
+
+CycleRecord record(int k) {
+  CycleRecord r;
+  r.k = k;
+  r.t = (k + 1) * 1e-3;
+  r.tau = VectorXd::Zero(2);
+  r.q_ref = r.q_plant = VectorXd::Zero(2);
+  r.saturated_joint.assign(2, 0);
+  r.margin_ref = r.margin_plant = Vector6d::Constant(0.01);
+  return r;
+}
+
+TEST(RunFigures, ChatterIsTheRmsSecondDifferenceOfTheTorqueOverItsRating) {
+  const FaultSpec faults;
+  RunMetrics m(two_joints(), faults);
+  // joint a: a smooth ramp (second difference 0); joint b: ±0.5 N·m alternating at the control rate,
+  // whose second difference is ±2 N·m every cycle: RMS 2 N·m over τ_max 10 N·m = 0.2
+  for (int k = 0; k < 1000; ++k) {
+    CycleRecord r = record(k);
+    r.tau << 0.01 * k, (k % 2 == 0 ? 0.5 : -0.5);
+    m.add(r);
+  }
+  json s;
+  m.write(s);
+  EXPECT_NEAR(s["stabilizer"]["chatter"].get<double>(), 0.2, 1e-12);
+  EXPECT_EQ(s["stabilizer"]["chatter_joint"], "b");
+  // a smooth command everywhere: no chatter
+  RunMetrics smooth(two_joints(), faults);
+  for (int k = 0; k < 1000; ++k) {
+    CycleRecord r = record(k);
+    r.tau << 50.0 * std::sin(1e-3 * k), 5.0 * std::cos(2e-3 * k);
+    smooth.add(r);
+  }
+  json s2;
+  smooth.write(s2);
+  EXPECT_LT(s2["stabilizer"]["chatter"].get<double>(), 1e-5);
+}
+
+TEST(RunFigures, RelaxationIsCountedPerBandAxisAndTheExcursionPerAxis) {
+  const FaultSpec faults;
+  RunMetrics m(two_joints(), faults);
+  for (int k = 0; k < 100; ++k) {
+    CycleRecord r = record(k);
+    if (k >= 10 && k < 13) {  // three relaxed cycles on z, one of them also on rx
+      r.outcome = ik::CycleOutcome::Relaxed;
+      r.band_slack[2] = 0.1 * (k - 9);
+      if (k == 11) r.band_slack[3] = -2.0;
+      r.margin_ref[2] = -0.001 * (k - 9);  // the reference leaves the band on z by up to 3 mm
+    }
+    if (k == 50) r.margin_plant[4] = -0.002;  // the plant, 0.002 rad past the band on ry
+    m.add(r);
+  }
+  json s;
+  m.write(s);
+  EXPECT_EQ(s["qp"]["relaxed_cycles"], 3);
+  EXPECT_EQ(s["qp"]["relaxed_cycles_by_axis"], json({0, 0, 3, 1, 0, 0}));
+  const json slack = s["qp"]["band_slack"]["max_abs"];
+  EXPECT_NEAR(slack[2].get<double>(), 0.3, 1e-15);
+  EXPECT_NEAR(slack[3].get<double>(), 2.0, 1e-15);
+  const json out_ref = s["relative_error"]["reference"]["max_outside"];
+  EXPECT_NEAR(out_ref[2].get<double>(), 0.003, 1e-15);
+  for (int i : {0, 1, 3, 4, 5}) EXPECT_EQ(out_ref[i].get<double>(), 0.0) << i;  // never outside
+  const json out_plant = s["relative_error"]["plant"]["max_outside"];
+  EXPECT_NEAR(out_plant[4].get<double>(), 0.002 * 180.0 / M_PI, 1e-12);  // degrees, as relative_error
+
+  // a band claim that fails says why: the relaxation, per axis
+  Scenario sc;
+  sc.expect.push_back({"samples_outside_band.reference == 0", "samples_outside_band.reference", "==", "", {0.0},
+                       "synthetic:1:1"});
+  s["samples_outside_band"]["reference"] = 3;
+  EXPECT_FALSE(evaluate_expectations(sc, s));
+  const std::string note = s["verdict"][0]["note"].get<std::string>();
+  EXPECT_NE(note.find("relaxed on 3 infeasible cycles"), std::string::npos) << note;
+  EXPECT_NE(note.find("z on 3, reference up to 3 mm outside"), std::string::npos) << note;
+  EXPECT_NE(note.find("rx on 1"), std::string::npos) << note;
+  EXPECT_EQ(note.find(" x on"), std::string::npos) << note;
+}
+
+}  // namespace
+}  // namespace duet::app
