@@ -4,7 +4,8 @@
 # The right (primary) hand follows the Table I sine about its home pose; the left hand follows it
 # through the fixed relative transform T (27). The command leaves the reachable workspace on purpose.
 # Claim: the reference relative pose stays within ±0.015 m and ±2° at every control sample; the
-# plant within that band plus the stabilizer's tracking error.
+# plant within that band plus 1 mm / 0.2° (the stabilizer's tracking error), no joint of the plant
+# more than 1 mrad past its limit.
 name: e1_tracking_constrained
 description: Table I sine on the right hand, bimanual inequality constraint on (constrained)
 seed: 1
@@ -29,7 +30,8 @@ ik:
     smoothing: 1.0e-4                # W2 (30)
     posture: 1.0e-4                  # null-space posture (duet's addition)
 stabilizer:
-  omega: 100                       # rad/s: Kp = ω², Kd = 2ω (ω·dt = 0.1)
+  omega: 100                       # rad/s: Kp = ω², Kd = 2ω (ω·dt = 0.1), arms and wrists
+  omega_torso: 60                  # rad/s: the torso carries the upper body on the wheeled base
 trajectory:                        # Table I
   type: sine
   center: home
@@ -47,6 +49,7 @@ phases:
 expect:
   - samples_outside_band.reference == 0
   - relative_error.reference.max_abs <= tolerance
-  - relative_error.plant.max_abs <= tolerance + [0.002, 0.002, 0.002, 0.3, 0.3, 0.3]
+  - relative_error.plant.max_abs <= tolerance + [0.001, 0.001, 0.001, 0.2, 0.2, 0.2]
   - qp.held_cycles == 0
   - joint_limits.max_violation_reference <= 0
+  - joint_limits.max_violation_plant <= 0.001

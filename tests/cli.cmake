@@ -22,35 +22,68 @@ function(duet_scenario_variant name file)
   set_tests_properties(scenario.${name} PROPERTIES LABELS "scenario;slow" TIMEOUT 1800)
 endfunction()
 
+# The families of docs/fidelity.md ("The band at the plant"), each run in full (the 0.01 Hz sine's
+# whole period, 103 s; a faster sine's one period plus the 3 s approach), each against the
+# scenario's own lines: the reference inside the band, the plant within the band + 1 mm / 0.2°, no
+# plant joint more than 1 mrad past its limit.
+# tolerances
 duet_scenario_variant(e1_constrained_5mm_1deg e1_tracking_constrained.yaml
-  ik.tolerance.position=0.005 ik.tolerance.orientation_deg=1 duration=53)
-duet_scenario_variant(e1_constrained_005hz e1_tracking_constrained.yaml trajectory.frequency=0.05 duration=23)
-duet_scenario_variant(e1_constrained_amplitude_045 e1_tracking_constrained.yaml
-  trajectory.position_amplitude=0.45 duration=53)
-duet_scenario_variant(e1_constrained_soft_damper e1_tracking_constrained.yaml
-  ik.damper.omega_n=10 ik.damper.xi=1.5 duration=53)
-duet_scenario_variant(e1_constrained_other_phase e1_tracking_constrained.yaml "trajectory.phase=[0.5, 0, 1.0]" duration=53)
+  ik.tolerance.position=0.005 ik.tolerance.orientation_deg=1)
+duet_scenario_variant(e1_constrained_3mm_05deg e1_tracking_constrained.yaml
+  ik.tolerance.position=0.003 ik.tolerance.orientation_deg=0.5)
+# amplitudes (the command leaves the reach further)
+duet_scenario_variant(e1_constrained_amplitude_045 e1_tracking_constrained.yaml trajectory.position_amplitude=0.45)
+duet_scenario_variant(e1_constrained_amplitude_05 e1_tracking_constrained.yaml trajectory.position_amplitude=0.5)
+# speeds: 0.05 Hz with 20°, 0.1 Hz with 25° (one period each), and 0.1 Hz at 3 mm / 0.5°
+duet_scenario_variant(e1_constrained_005hz e1_tracking_constrained.yaml
+  trajectory.frequency=0.05 trajectory.orientation_amplitude_deg=20 duration=23)
+duet_scenario_variant(e1_constrained_01hz_25deg e1_tracking_constrained.yaml
+  trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13)
+duet_scenario_variant(e1_constrained_01hz_3mm_05deg e1_tracking_constrained.yaml
+  trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13
+  ik.tolerance.position=0.003 ik.tolerance.orientation_deg=0.5)
+# phases from {0, π/8, π/4, π/2} per axis; [π/2, π/4, 0] at 0.4 m once made the reference outrun
+# the joints' speed (the speed bound, docs/controller.md)
+duet_scenario_variant(e1_constrained_other_phase e1_tracking_constrained.yaml "trajectory.phase=[0.5, 0, 1.0]")
+duet_scenario_variant(e1_constrained_phase_pi8_pi2_pi4 e1_tracking_constrained.yaml
+  "trajectory.phase=[0.39269908, 1.57079633, 0.78539816]")
+duet_scenario_variant(e1_constrained_phase_pi2_pi4_0_amplitude_04 e1_tracking_constrained.yaml
+  "trajectory.phase=[1.57079633, 0.78539816, 0]" trajectory.position_amplitude=0.4)
+# the stabilizer's ω (arms and wrists) at both ends, with the fast sine
+duet_scenario_variant(e1_constrained_omega_150_01hz e1_tracking_constrained.yaml
+  stabilizer.omega=150 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13)
+duet_scenario_variant(e1_constrained_omega_30 e1_tracking_constrained.yaml stabilizer.omega=30)
+# the plant at 0.1 ms (fidelity.convergence_* runs E1 itself at the four steps)
+duet_scenario_variant(e1_constrained_plant_01ms_01hz e1_tracking_constrained.yaml
+  control.substeps=10 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13)
+duet_scenario_variant(e1_constrained_plant_01ms_amplitude_05 e1_tracking_constrained.yaml
+  control.substeps=10 trajectory.position_amplitude=0.5)
+# sensor noise 1e-4 rad with one cycle of latency, at the scenario's ω and at 150 rad/s
+duet_scenario_variant(e1_constrained_noise_latency e1_tracking_constrained.yaml
+  faults.noise.position=1e-4 faults.latency=1)
+duet_scenario_variant(e1_constrained_noise_latency_omega_150 e1_tracking_constrained.yaml
+  faults.noise.position=1e-4 faults.latency=1 stabilizer.omega=150)
+duet_scenario_variant(e1_constrained_soft_damper e1_tracking_constrained.yaml ik.damper.omega_n=10 ik.damper.xi=1.5)
 duet_scenario_variant(e1_task_005hz e1_tracking_task.yaml trajectory.frequency=0.05 duration=23)
 
 # Faults (docs/faults.md). Sensor noise σ = 1e-4 rad, 2 cycles of latency and 1 % lost packets
-# together: the reference keeps its band (it does not depend on the sensors) and the plant stays
-# within band + 3 mm / 0.5°, with a stabilizer slow enough for a 2-3 cycle delay (ω = 60 rad/s;
-# ω = 100 rad/s goes unstable from 3 cycles, or 2 with noise).
+# together: the reference keeps its band (it does not depend on the sensors) and the plant keeps
+# the scenario's own claim, with a stabilizer slow enough for a 2-cycle delay (ω = 60 rad/s, the
+# torso 40; at the torso's 60 the torso pitch rings from t ≈ 79 s, 15,000 saturated cycles).
 duet_scenario_variant(e1_constrained_sensor_faults e1_tracking_constrained.yaml
-  faults.latency=2 faults.drop_rate=0.01 faults.noise.position=1e-4 stabilizer.omega=60
-  "expect.2=relative_error.plant.max_abs <= tolerance + [0.003, 0.003, 0.003, 0.5, 0.5, 0.5]")
+  faults.latency=2 faults.drop_rate=0.01 faults.noise.position=1e-4 stabilizer.omega=60 stabilizer.omega_torso=40)
 # NaN for 10 cycles, +inf for 3: never a non-finite torque (that would end the run, exit 3), the
 # IK holds on the last finite reading for exactly those cycles, the claim holds
-duet_scenario_variant(e1_constrained_nonfinite_burst e1_tracking_constrained.yaml duration=23
+duet_scenario_variant(e1_constrained_nonfinite_burst e1_tracking_constrained.yaml
   "faults.nonfinite=[{start: 10, cycles: 10}, {start: 15, cycles: 3, value: inf}]"
   "expect.4=faults.safe_hold_cycles == 13")
 # 20 N on the right hand for 0.2 s: recovered, no joint past its limit by more than the plant's own
 # 0.5 mrad without a push (where the reference rides a limit, MuJoCo's soft limit gives a little)
-duet_scenario_variant(e1_constrained_push e1_tracking_constrained.yaml duration=23
+duet_scenario_variant(e1_constrained_push e1_tracking_constrained.yaml
   "faults.push={hand: right, force: [0, 20, 0], start: 10, duration: 0.2}"
   "expect.2=faults.pushes_recovered == 1" "expect.4=joint_limits.max_violation_plant <= 0.001")
 # 5 control cycles lost: the plant holds the last torque
-duet_scenario_variant(e1_constrained_skipped_cycles e1_tracking_constrained.yaml duration=23
+duet_scenario_variant(e1_constrained_skipped_cycles e1_tracking_constrained.yaml
   "faults.skip={start: 10, cycles: 5}" "expect.4=faults.skipped_cycles == 5")
 # the plant heavier than the controller's model: every link 10 % heavier and 0.5 kg in each hand,
 # the whole 103 s, the scenario's own claim at the plant (docs/faults.md, docs/fidelity.md)
@@ -61,10 +94,12 @@ add_test(NAME cli.skipped_cycles_log
   COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/skipped_cycles_log.sh $<TARGET_FILE:duet>
           ${CMAKE_SOURCE_DIR}/scenarios/e1_tracking_constrained.yaml ${DUET_SCENARIO_RUNS}/skipped_cycles_log)
 set_tests_properties(cli.skipped_cycles_log PROPERTIES TIMEOUT 300)
-# the right shoulder pitch delivers a tenth of its T-N curve: the run completes, the cuts are counted
-duet_scenario_variant(e1_constrained_weak_shoulder e1_tracking_constrained.yaml duration=13
+# the right shoulder pitch delivers a tenth of its T-N curve: the run completes, the cuts are counted,
+# the reference keeps its claims; the plant cannot keep its own (the arm sags 0.13 rad past a limit)
+duet_scenario_variant(e1_constrained_weak_shoulder e1_tracking_constrained.yaml
   "faults.weak_actuator={joints: [r_shoulder_pitch], scale: 0.1}"
-  "expect.2=faults.weak_actuator_clamped_cycles > 0")
+  "expect.2=faults.weak_actuator_clamped_cycles > 0"
+  "expect.5=interrupted == 0")
 
 # the command line itself
 add_test(NAME cli.no_subcommand_is_bad_usage COMMAND duet)

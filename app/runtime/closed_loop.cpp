@@ -14,13 +14,26 @@ RobotSetup& prepare_plant(RobotSetup& robot, const Scenario& s) {
   return robot;
 }
 
+// K_p = ω², K_d = 2ω per joint: stabilizer.omega on the arms and wrists, stabilizer.omega_torso on
+// the torso joints, whose loop carries the upper body on the wheeled base (docs/controller.md)
+control::StabilizerGains stabilizer_gains(const RobotModel& model, const Scenario& s) {
+  control::StabilizerGains g = control::StabilizerGains::uniform(model.nv(), s.stabilizer_omega);
+  for (int i = 0; i < model.nv(); ++i) {
+    const double w = of_class(model.joint_names()[static_cast<std::size_t>(i)], s.stabilizer_omega_torso,
+                              s.stabilizer_omega, s.stabilizer_omega);
+    g.Kp[i] = w * w;
+    g.Kd[i] = 2.0 * w;
+  }
+  return g;
+}
+
 }  // namespace
 
 ClosedLoop::ClosedLoop(const Scenario& s, RobotSetup& robot)
     : s_(s),
       robot_(prepare_plant(robot, s)),
       ik_(robot.model, s.ik),
-      stabilizer_(robot.model, control::StabilizerGains::uniform(robot.model.nv(), s.stabilizer_omega)),
+      stabilizer_(robot.model, stabilizer_gains(robot.model, s)),
       object_(sim::make_scene_object(s.object, robot.plant)),
       sensors_(s.faults, robot.qp_joints, s.seed, s.ik.dt),
       actuators_(s.faults, robot.qp_joints, robot.model.tau_max(), robot.model.qd_max(), ik_.settings().tn_knee),

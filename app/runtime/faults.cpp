@@ -8,14 +8,14 @@
 #include "duet/actuator.hpp"
 
 namespace duet::app {
-namespace {
 
-// the value of a controller joint's class: torso_*, *_wrist_*, the other arm joints
 double of_class(const std::string& joint, double torso, double arm, double wrist) {
   if (joint.rfind("torso_", 0) == 0) return torso;
   if (joint.find("_wrist_") != std::string::npos) return wrist;
   return arm;
 }
+
+namespace {
 
 double class_sigma(const NoiseByClass& n, const std::string& joint) { return of_class(joint, n.torso, n.arm, n.wrist); }
 

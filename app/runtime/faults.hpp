@@ -73,10 +73,14 @@ class PushFaults {
 // per class, the payloads added, the QP joints' friction loss and damping scaled; then MuJoCo's
 // derived constants (mj_setConst) and the state (mj_forward) follow. The controller's model is not
 // touched. The class of a body is that of the nearest QP joint between it and the root
-// (class_of_joint); a body with none (the base, the wheels) keeps its mass.
+// (of_class); a body with none (the base, the wheels) keeps its mass.
 void apply_model_error(const ModelError& e, const sim::JointSet& qp_joints, sim::Plant& plant);
 
 // true when t falls in a burst / skip window of cycle k (k counts control cycles from 0)
 bool in_window(double start, int cycles, std::int64_t k, double dt);
+
+// the value of a controller joint's class: torso_*, *_wrist_*, the other arm joints (the sensor
+// noise, the model error's masses and the stabilizer's torso gain go by it)
+double of_class(const std::string& joint, double torso, double arm, double wrist);
 
 }  // namespace duet::app

@@ -68,13 +68,15 @@ struct Expectation {
   std::string where;     // file:line:column
 };
 
-// The IK settings a scenario starts from: core's defaults, except the T-N headroom. A scenario runs
+// The IK settings a scenario starts from: core's defaults, except the T-N headroom and the joint-limit
+// margin. A scenario runs
 // the plant under the torque stabilizer, whose feedback needs the torque the QP leaves it
 // (docs/controller.md, "Torque headroom"): 0.15. Core's 0 is the paper's curve, which the IK's own
 // tests and `duet bench cycle` measure.
 inline ik::IKSettings scenario_ik_defaults() {
   ik::IKSettings s;
   s.tn_headroom = 0.15;
+  s.joint_limit_margin = 0.002;  // rad: the plant's tracking error at the limits (docs/fidelity.md)
   return s;
 }
 
@@ -96,6 +98,7 @@ struct Scenario {
   ik::IKSettings ik = scenario_ik_defaults();
   int substeps = 1;                // plant steps per control cycle (plant timestep = ik.dt / substeps)
   double stabilizer_omega = 30.0;  // rad/s: Kp = ω², Kd = 2ω
+  double stabilizer_omega_torso = 60.0;  // rad/s, the torso joints' (docs/controller.md, "Stabilizer")
   bool stabilizer_friction_compensation = true;  // + D q̇_ref + F tanh(q̇_ref / v_f)
 
   GeneratorSpec trajectory;

@@ -103,6 +103,7 @@ void BimanualIK::validate(const IKSettings& s) const {
   require(s.slack_weight > 0.0, "slack_weight", "must be > 0");
   require(s.hold_damping >= 0.0, "hold_damping", "must be >= 0");
   require(s.qdd_max > 0.0, "qdd_max", "must be > 0");
+  require(s.joint_limit_margin >= 0.0 && s.joint_limit_margin < 0.1, "joint_limit_margin", "must be in [0, 0.1) rad");
   require(s.tn_knee >= 0.0 && s.tn_knee < 1.0, "tn_knee", "must be in [0, 1)");
   require(s.tn_headroom >= 0.0 && s.tn_headroom < 1.0, "tn_headroom", "must be in [0, 1)");
   require(s.frame_primary == settings_.frame_primary && s.frame_secondary == settings_.frame_secondary, "frames",

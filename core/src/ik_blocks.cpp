@@ -105,6 +105,7 @@ JointLimitBlock::JointLimitBlock(const RobotModel& model)
 void JointLimitBlock::configure(const IKSettings& s) {
   set_damper(bounds_, s.joint_omega_n, s.joint_xi, s);
   bounds_.qdd_max = s.qdd_max;
+  bounds_.margin = s.joint_limit_margin;
   // the speed at which the planned T-N curve, (1 − h) of the actuator's, gives no more torque
   if (s.joint_speed_limits)
     bounds_.qd_limit = (1.0 - s.tn_headroom) * qd_max_;

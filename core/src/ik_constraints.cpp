@@ -46,7 +46,7 @@ void JointLimitBounds::compute(const Eigen::Ref<const VectorXd>& q, const Eigen:
   for (Eigen::Index i = 0; i < q.size(); ++i) {
     bool conflict = false;
     const DamperBounds b =
-        damper_with_lookahead(q[i], qd[i], q_low_[i], q_high_[i], omega_n, xi, lookahead, dt, conflict);
+        damper_with_lookahead(q[i], qd[i], q_low_[i] + margin, q_high_[i] - margin, omega_n, xi, lookahead, dt, conflict);
     double lower = std::max(b.lower, -qdd_max), upper = std::min(b.upper, qdd_max);
     if (qd_limit.size() > 0) {  // |q̇ + q̈Δt| ≤ q̇_limit
       lower = std::max(lower, (-qd_limit[i] - qd[i]) / dt);

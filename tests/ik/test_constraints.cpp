@@ -155,6 +155,22 @@ TEST(JointLimits, SpeedBoundKeepsTheNextSampleWithinTheLimit) {
   EXPECT_LT((jl.lower() - lower).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+// the margin: the damper of (32)-(33) about the limits moved inward by it
+TEST(JointLimits, MarginMovesTheDampersLimitsInward) {
+  const RobotModel& m = duet_model();
+  test::Random rnd(26);
+  JointLimitBounds jl(m.q_low(), m.q_high());
+  jl.lookahead = false;
+  jl.margin = 0.002;
+  const VectorXd q = rnd.q(m), qd = rnd.vector(m.nv(), 1.0);
+  jl.compute(q, qd);
+  const double w = jl.omega_n, xi = jl.xi;
+  const VectorXd lower = w * w * (m.q_low().array() + 0.002 - q.array()).matrix() - 2 * xi * w * qd;
+  const VectorXd upper = w * w * (m.q_high().array() - 0.002 - q.array()).matrix() - 2 * xi * w * qd;
+  EXPECT_LT((jl.lower() - lower).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((jl.upper() - upper).cwiseAbs().maxCoeff(), 1e-12);
+}
+
 TEST(TorqueSpeed, RowsReproduceInverseDynamics) {
   // A q̈ + h = τ from core's RNEA, and the bounds are the T-N curve shifted by h
   const RobotModel& m = duet_model();

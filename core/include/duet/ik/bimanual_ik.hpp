@@ -95,6 +95,9 @@ struct IKSettings {
   // |q̇_ref + q̈Δt| ≤ (1 − tn_headroom) q̇_max in the simple bounds: the reference never outruns the
   // actuators' T-N curve, which only brakes beyond q̇_max (docs/controller.md, "Joint speed")
   bool joint_speed_limits = true;
+  // rad: the reference keeps this far inside every joint limit, so that the plant, which follows it
+  // within the stabilizer's tracking error, stays inside too (0 = the limits of (32)-(33) as given)
+  double joint_limit_margin = 0.0;
   // T-N (34)-(35)
   bool torque_speed = true;
   bool torque_include_h = true;  // false: the paper's literal I q̈

@@ -67,6 +67,9 @@ class JointLimitBounds {
   // |q̈| ≤ qdd_max (duet's addition, docs/controller.md), intersected with the damper's interval;
   // where they do not meet the damper wins (the position limits are hard)
   double qdd_max = std::numeric_limits<double>::infinity();
+  // rad, >= 0: the damper keeps q within [q_low + margin, q_high − margin] (duet's addition): room
+  // for the plant's tracking error inside the actuator's hard limit
+  double margin = 0.0;
   // the speed limit of the T-N curve as a bound on the next sample (duet's addition,
   // docs/controller.md "Joint speed"): |q̇ + q̈Δt| ≤ qd_limit, per joint; empty = off. Like the cap
   // it yields to the position damper where the two do not meet
