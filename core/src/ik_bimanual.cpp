@@ -105,6 +105,11 @@ void BimanualIK::validate(const IKSettings& s) const {
   require(s.qdd_max > 0.0, "qdd_max", "must be > 0");
   require(s.tn_knee >= 0.0 && s.tn_knee < 1.0, "tn_knee", "must be in [0, 1)");
   require(s.tn_headroom >= 0.0 && s.tn_headroom < 1.0, "tn_headroom", "must be in [0, 1)");
+  const auto& sc = s.self_collision;
+  require(sc.safety_distance >= 0.0 && sc.influence_distance > sc.safety_distance, "self_collision",
+          "needs 0 <= safety_distance < influence_distance");
+  require(sc.omega_n > 0.0 && sc.xi > 0.0 && sc.omega_n * s.dt < 1.0, "self_collision.omega_n/xi",
+          "must be > 0 with omega_n dt < 1");
   require(s.frame_primary == settings_.frame_primary && s.frame_secondary == settings_.frame_secondary, "frames",
           "the hand frames are fixed at construction");
 }
@@ -314,6 +319,9 @@ CycleReport& BimanualIK::begin_report() {
   r.iterations = 0;
   r.max_slack = 0.0;
   r.relaxed_status = qp::Status::Invalid;
+  r.self_collision_rows = r.self_collision_unrowed = 0;
+  r.self_collision_min_distance = 0.0;
+  r.self_collision_pair = -1;
   return r;
 }
 

@@ -13,10 +13,6 @@ double damper_slow_root(double omega_n, double xi) {
   return omega_n * (xi - std::sqrt(xi * xi - 1.0));
 }
 
-namespace {
-
-// the damper's interval, intersected with the look-ahead's when they meet; `conflict` when they do
-// not (the state is outside the damper's invariant set: keep the damper, which recovers smoothly)
 DamperBounds damper_with_lookahead(double x, double xd, double x_low, double x_high, double omega_n, double xi,
                                    bool lookahead, double dt, bool& conflict) {
   DamperBounds b = damper_bounds(x, xd, x_low, x_high, omega_n, xi);
@@ -33,8 +29,6 @@ DamperBounds damper_with_lookahead(double x, double xd, double x_low, double x_h
   if (lower <= upper) return {lower, upper};
   return b;
 }
-
-}  // namespace
 
 // ---- joint limits (32)-(33) ---------------------------------------------------------------------
 

@@ -189,6 +189,39 @@ RobotModel::Body active_body(const urdf::Joint& joint, int parent, int idx_v, co
   return body;
 }
 
+// The link's <collision> primitives in its frame (meshes are not read).
+void add_collision_shapes(const urdf::Link& link, int frame, std::vector<RobotModel::Shape>& shapes) {
+  for (const urdf::CollisionSharedPtr& c : link.collision_array) {
+    if (!c || !c->geometry) continue;
+    RobotModel::Shape s;
+    s.frame = frame;
+    const Transform X = to_transform(c->origin);
+    s.R_FS = X.R;
+    s.p_FS = X.p;
+    s.size.setZero();
+    switch (c->geometry->type) {
+      case urdf::Geometry::BOX: {
+        const auto& b = static_cast<const urdf::Box&>(*c->geometry);
+        s.kind = RobotModel::Shape::Kind::Box;
+        s.size = to_vector(b.dim);
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& y = static_cast<const urdf::Cylinder&>(*c->geometry);
+        s.kind = RobotModel::Shape::Kind::Cylinder;
+        s.size << y.radius, y.length, 0.0;
+        break;
+      }
+      case urdf::Geometry::SPHERE:
+        s.kind = RobotModel::Shape::Kind::Sphere;
+        s.size << static_cast<const urdf::Sphere&>(*c->geometry).radius, 0.0, 0.0;
+        break;
+      default: continue;
+    }
+    shapes.push_back(s);
+  }
+}
+
 }  // namespace
 
 RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector<std::string>& active_joints,
@@ -210,15 +243,18 @@ RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector
     urdf::LinkConstSharedPtr link;
     int body;
     Transform X_BL;
+    int parent_frame;
   };
-  std::vector<Visit> stack{{urdf->getRoot(), -1, Transform{}}};
+  std::vector<Visit> stack{{urdf->getRoot(), -1, Transform{}, -1}};
   while (!stack.empty()) {
     const Visit visit = stack.back();
     stack.pop_back();
     const urdf::Link& link = *visit.link;
 
-    model.frame_ids_.emplace(link.name, static_cast<int>(model.frames_.size()));
-    model.frames_.push_back({link.name, visit.body, visit.X_BL.R, visit.X_BL.p});
+    const int frame = static_cast<int>(model.frames_.size());
+    model.frame_ids_.emplace(link.name, frame);
+    model.frames_.push_back({link.name, visit.body, visit.X_BL.R, visit.X_BL.p, visit.parent_frame});
+    add_collision_shapes(link, frame, model.shapes_);
 
     if (link.inertial && visit.body >= 0) {
       // inertia given in the <inertial> frame; into the body: I_B = R I Rᵀ about the centre
@@ -240,7 +276,7 @@ RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector
         // fixed or held: the child link joins this body
         double q_held = 0.0;
         if (const auto h = held.find(joint.name); h != held.end()) q_held = h->second;
-        stack.push_back({child, visit.body, visit.X_BL * X_LJ * joint_motion(joint.type, axis, q_held)});
+        stack.push_back({child, visit.body, visit.X_BL * X_LJ * joint_motion(joint.type, axis, q_held), frame});
         continue;
       }
       const int i = active->second;
@@ -253,7 +289,7 @@ RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector
         if (joint.limits->effort > 0.0) model.tau_max_[i] = joint.limits->effort;
         if (joint.limits->velocity > 0.0) model.qd_max_[i] = joint.limits->velocity;
       }
-      stack.push_back({child, static_cast<int>(model.bodies_.size()) - 1, Transform{}});
+      stack.push_back({child, static_cast<int>(model.bodies_.size()) - 1, Transform{}, frame});
     }
   }
   return model;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "duet/collision.hpp"
 #include "duet/robot_model.hpp"
 
 namespace duet::test {
@@ -51,6 +52,21 @@ inline VectorXd home_q() {
   VectorXd q(static_cast<Eigen::Index>(qp_joints().size()));
   for (size_t i = 0; i < qp_joints().size(); ++i) q[static_cast<Eigen::Index>(i)] = pose.at(qp_joints()[i]);
   return q;
+}
+
+// models/self_collision.yaml as core's spec (the program reads it through the schema)
+inline collision::CollisionSpec self_collision_spec() {
+  const YAML::Node root = YAML::LoadFile(model_file("self_collision.yaml"));
+  collision::CollisionSpec spec;
+  spec.links = root["links"].as<std::vector<std::string>>();
+  spec.min_chain_distance = root["min_chain_distance"].as<int>();
+  for (const auto& p : root["exclude"]) spec.exclude.emplace_back(p[0].as<std::string>(), p[1].as<std::string>());
+  return spec;
+}
+
+inline const collision::CollisionModel& duet_collision_model() {
+  static const collision::CollisionModel cm = collision::CollisionModel::from_urdf(duet_model(), self_collision_spec());
+  return cm;
 }
 
 class Random {

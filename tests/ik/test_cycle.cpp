@@ -6,12 +6,14 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <memory>
 #include <numbers>
 
 #include "duet/actuator.hpp"
 #include "duet/control/stabilizer.hpp"
 #include "duet/error.hpp"
 #include "duet/ik/bimanual_ik.hpp"
+#include "duet/ik/self_collision.hpp"
 #include "duet/so3.hpp"
 #include "ik_test_util.hpp"
 
@@ -43,10 +45,18 @@ HandTargets circle(const Isometry3d& X_home, double t, double radius) {
 
 TEST(Cycle, CycleDoesNotAllocate) {
   const RobotModel& m = duet_model();
-  for (const DriftMethod drift : {DriftMethod::Analytic, DriftMethod::Numerical}) {
+  // the analytic and the numerical drift, and the analytic one with the self-collision rows (a wide
+  // influence distance: every cycle fills them)
+  for (int variant = 0; variant < 3; ++variant) {
     IKSettings settings;
-    settings.drift = drift;
-    BimanualIK ik(m, settings);
+    settings.drift = variant == 1 ? DriftMethod::Numerical : DriftMethod::Analytic;
+    ConstraintBlocks blocks;
+    if (variant == 2) {
+      settings.self_collision.enabled = true;
+      settings.self_collision.influence_distance = 0.3;
+      blocks.push_back(std::make_unique<SelfCollisionBlock>(m, test::duet_collision_model(), 8));
+    }
+    BimanualIK ik(m, settings, std::move(blocks));
     ik.reset(test::home_q());
     InverseDynamicsStabilizer stabilizer(m, StabilizerGains::uniform(m.nv(), 60.0));
     VectorXd tau(m.nv()), q = test::home_q(), qd = VectorXd::Zero(m.nv());
@@ -74,7 +84,10 @@ TEST(Cycle, CycleDoesNotAllocate) {
     Eigen::internal::set_is_malloc_allowed(true);
     g_counting = false;
     if (DUET_COUNT_MALLOC) {
-      EXPECT_EQ(g_allocations.load(), 0);
+      EXPECT_EQ(g_allocations.load(), 0) << "variant " << variant;
+    }
+    if (variant == 2) {
+      EXPECT_EQ(ik.report().self_collision_rows, 8);
     }
   }
 }

@@ -74,9 +74,22 @@ class RobotModel {
     int body = -1;
     Matrix3d R_BF;
     Vector3d p_BF;
+    int parent = -1;  // the frame of the URDF parent link, -1 for the root link
+  };
+  // A primitive of a link's URDF <collision>: placed at (R_FS, p_FS) in frame `frame` (its link).
+  // size: a box's full lengths (x, y, z); a cylinder's (radius, length along z, 0); a sphere's
+  // (radius, 0, 0). Meshes are not read.
+  struct Shape {
+    enum class Kind { Box, Cylinder, Sphere };
+    Kind kind = Kind::Sphere;
+    int frame = -1;
+    Matrix3d R_FS;
+    Vector3d p_FS;
+    Vector3d size;
   };
   const std::vector<Body>& bodies() const { return bodies_; }
   const std::vector<Frame>& frames() const { return frames_; }
+  const std::vector<Shape>& collision_shapes() const { return shapes_; }  // in the file's link order
   const std::string& urdf_path() const { return urdf_path_; }
 
  private:
@@ -85,6 +98,7 @@ class RobotModel {
   std::vector<std::string> joint_names_;
   std::vector<Body> bodies_;
   std::vector<Frame> frames_;
+  std::vector<Shape> shapes_;
   std::map<std::string, int> frame_ids_;
   VectorXd q_low_, q_high_, tau_max_, qd_max_;
 };

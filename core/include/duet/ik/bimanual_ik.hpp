@@ -100,6 +100,16 @@ struct IKSettings {
   // keeps the rest (docs/controller.md, "Torque headroom"); 0 = the paper's curve
   double tn_headroom = 0.0;
 
+  // self-collision rows (self_collision.hpp; docs/self_collision.md): the damper (5)-(6) on each
+  // pair's distance d_ij closer than influence_distance, keeping d_ij ≥ safety_distance; the block
+  // is present only when the IK is given one (the run: when enabled at set-up)
+  struct SelfCollision {
+    bool enabled = false;
+    double safety_distance = 0.02;    // d_s, m
+    double influence_distance = 0.06; // d_i, m, > d_s
+    double omega_n = 20.0, xi = 1.0;  // rad/s, 1
+  } self_collision;
+
   // infeasibility
   double slack_weight = 1e6;   // ρ: [NUMERIC] large against W1 ~ 1, small enough for the Cholesky
   double hold_damping = 20.0;  // 1/s
@@ -135,6 +145,11 @@ struct CycleReport {
   // the reference relative pose and its band at the start of the cycle (FK of q_ref)
   Vector6d d = Vector6d::Zero(), d_low = Vector6d::Zero(), d_high = Vector6d::Zero();
   Vector6d margin = Vector6d::Zero();  // min(d − d_low, d_high − d), negative outside
+  // the self-collision block's (zero when it did not run): rows given, pairs inside d_i left without
+  // a row, the closest proxy distance at the reference (m) and its pair
+  int self_collision_rows = 0, self_collision_unrowed = 0;
+  double self_collision_min_distance = 0.0;
+  int self_collision_pair = -1;
 };
 
 class BimanualIK {

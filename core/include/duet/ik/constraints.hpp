@@ -56,6 +56,13 @@ inline DamperBounds damper_admissible_velocity(double x, double x_low, double x_
   return {-lambda * (x - x_low), lambda * (x_high - x)};
 }
 
+// The damper's interval intersected with the position and the invariant-set look-aheads when the
+// three meet; else with the position look-ahead alone; else the damper alone (`conflict` is set
+// when the three do not meet: the state is outside the damper's invariant set, and the damper
+// recovers smoothly). x_high = ∞ (or x_low = −∞) gives the one-sided rows.
+DamperBounds damper_with_lookahead(double x, double xd, double x_low, double x_high, double omega_n, double xi,
+                                   bool lookahead, double dt, bool& conflict);
+
 // ---- joint limits (32)-(33) ---------------------------------------------------------------------
 
 class JointLimitBounds {
