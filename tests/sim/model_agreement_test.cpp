@@ -85,7 +85,7 @@ TEST(ModelFiles, CommittedFilesAreWhatTheGeneratorWrites) {
   const fs::path out(dir_template);
   const std::string cmd = "/usr/bin/python3 " + kModels + "/tools/gen_robot.py --out " + out.string();
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  for (const char* f : {"duet.urdf", "duet_scene.xml", "home_pose.yaml"}) {
+  for (const char* f : {"duet.urdf", "duet_scene.xml", "home_pose.yaml", "self_collision.yaml"}) {
     EXPECT_EQ(read_text(out / f), read_text(fs::path(kModels) / f))
         << "models/" << f << " differs from the generator's output: run models/tools/gen_robot.py";
   }
