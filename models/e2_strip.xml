@@ -22,6 +22,9 @@
     <default class="hand">
       <geom contype="2" conaffinity="0" group="3" condim="4" friction="1.0 0.02 0.001" solref="0.01 1" rgba="0.8 0.7 0.6 0" />
     </default>
+    <default class="self">
+      <geom contype="0" conaffinity="0" group="4" condim="3" friction="0.5 0.005 0.0001" rgba="1 0.5 0.1 0.4" />
+    </default>
     <default class="support">
       <geom contype="1" conaffinity="1" condim="3" friction="0.8 0.005 0.0001" />
     </default>
@@ -84,11 +87,14 @@
           <body name="chest" pos="0 0 0">
             <inertial pos="0 0 0.2886206897" mass="14.5" fullinertia="0.3912088721 0.3235422055 0.2023729167 0 0 0" />
             <joint name="torso_roll" type="hinge" axis="1 0 0" damping="1" frictionloss="0.2" limited="true" range="-0.2 0.2" />
+            <geom name="chest_self0" class="self" type="capsule" fromto="0 0 0.18000000000000002 0 0 0.38" size="0.12" />
+            <geom name="chest_self1" class="self" type="capsule" fromto="0 0 0.5 0 0 0.56" size="0.035" />
             <geom pos="0 0 0.28" type="box" size="0.12 0.17 0.22" material="mat3" class="visual" name="chest_visual0" />
             <geom pos="0 0 0.53" type="cylinder" size="0.035 0.03" material="mat0" class="visual" name="chest_visual1" />
             <body name="head" pos="0 0 0.56">
               <inertial pos="0.02369565217 0 0.1104347826" mass="2.3" fullinertia="0.01353706522 0.01198315217 0.01353942029 0 -8.130434783e-05 0" />
               <joint name="head_tilt" type="hinge" axis="0 1 0" damping="0.1" frictionloss="0.02" limited="true" range="-0.5 1" />
+              <geom name="head_self0" class="self" type="capsule" fromto="0.02 -0.015 0.11 0.02 0.015 0.11" size="0.085" />
               <geom pos="0.02 0 0.11" type="box" size="0.085 0.1 0.09" material="mat3" class="visual" name="head_visual0" />
               <geom pos="0.105 0 0.12" type="box" size="0.01 0.08 0.035" material="mat4" class="visual" name="head_visual1" />
               <site name="head_rgb" pos="0.12 0 0.12" quat="1 0 0 0" size="0.012" rgba="1 0.2 0.2 0.6" group="2" />
@@ -109,23 +115,29 @@
                   <body name="r_upper_arm" pos="0 0 -0.1">
                     <inertial pos="0 0 -0.1130434783" mass="2.3" fullinertia="0.01058786232 0.01058786232 0.002325 0 0 0" />
                     <joint name="r_upper_arm_yaw" type="hinge" axis="0 0 1" damping="0.3" frictionloss="0.05" limited="true" range="-2 2" />
+                    <geom name="r_upper_arm_self0" class="self" type="capsule" fromto="0 0 -0.2 0 0 0" size="0.045" />
+                    <geom name="r_upper_arm_self1" class="self" type="sphere" pos="0 0 -0.2" size="0.05" />
                     <geom pos="0 0 -0.1" type="cylinder" size="0.045 0.1" material="mat3" class="visual" name="r_upper_arm_visual0" />
                     <geom pos="0 0 -0.2" type="sphere" size="0.05" material="mat0" class="visual" name="r_upper_arm_visual1" />
                     <body name="r_elbow_link" pos="0 0 -0.2">
                       <inertial pos="0 0 -0.05" mass="1" fullinertia="0.001233333333 0.001233333333 0.0008 0 0 0" />
                       <joint name="r_elbow_pitch" type="hinge" axis="0 -1 0" damping="0.3" frictionloss="0.05" limited="true" range="0 2.5" />
+                      <geom name="r_elbow_link_self0" class="self" type="capsule" fromto="0 0 -0.1 0 0 0" size="0.04" />
                       <geom pos="0 0 -0.05" type="cylinder" size="0.04 0.05" material="mat3" class="visual" name="r_elbow_link_visual0" />
                       <body name="r_forearm" pos="0 0 -0.1">
                         <inertial pos="0 0 -0.09" mass="1.1" fullinertia="0.003306875 0.003306875 0.00067375 0 0 0" />
                         <joint name="r_forearm_yaw" type="hinge" axis="0 0 1" damping="0.1" frictionloss="0.02" limited="true" range="-2 2" />
+                        <geom name="r_forearm_self0" class="self" type="capsule" fromto="0 0 -0.18 0 0 0" size="0.035" />
                         <geom pos="0 0 -0.09" type="cylinder" size="0.035 0.09" material="mat3" class="visual" name="r_forearm_visual0" />
                         <body name="r_wrist_link" pos="0 0 -0.18">
                           <inertial pos="0 0 0" mass="0.3" fullinertia="0.00012288 0.00012288 0.00012288 0 0 0" />
                           <joint name="r_wrist_pitch" type="hinge" axis="0 -1 0" damping="0.05" frictionloss="0.01" limited="true" range="-1.2 1.2" />
+                          <geom name="r_wrist_link_self0" class="self" type="sphere" pos="0 0 0" size="0.032" />
                           <geom pos="0 0 0" type="sphere" size="0.032" material="mat0" class="visual" name="r_wrist_link_visual0" />
                           <body name="r_hand" pos="0 0 0">
                             <inertial pos="0 0 -0.08818181818" mass="0.55" fullinertia="0.001140265152 0.001351098485 0.0003383333333 0 0 0" />
                             <joint name="r_wrist_roll" type="hinge" axis="1 0 0" damping="0.05" frictionloss="0.01" limited="true" range="-1 1" />
+                            <geom name="r_hand_self0" class="self" type="capsule" fromto="0 0 -0.14500000000000002 0 0 -0.075" size="0.015" />
                             <geom pos="0 0 -0.03" type="cylinder" size="0.03 0.03" material="mat0" class="visual" name="r_hand_visual0" />
                             <geom pos="0 0 -0.11" type="box" size="0.0425 0.015 0.05" material="mat5" class="visual" name="r_hand_visual1" />
                             <geom pos="0 0 -0.11" type="box" size="0.0425 0.015 0.05" class="hand" name="r_hand_collision0" />
@@ -219,23 +231,29 @@
                   <body name="l_upper_arm" pos="0 0 -0.1">
                     <inertial pos="0 0 -0.1130434783" mass="2.3" fullinertia="0.01058786232 0.01058786232 0.002325 0 0 0" />
                     <joint name="l_upper_arm_yaw" type="hinge" axis="0 0 -1" damping="0.3" frictionloss="0.05" limited="true" range="-2 2" />
+                    <geom name="l_upper_arm_self0" class="self" type="capsule" fromto="0 0 -0.2 0 0 0" size="0.045" />
+                    <geom name="l_upper_arm_self1" class="self" type="sphere" pos="0 0 -0.2" size="0.05" />
                     <geom pos="0 0 -0.1" type="cylinder" size="0.045 0.1" material="mat3" class="visual" name="l_upper_arm_visual0" />
                     <geom pos="0 0 -0.2" type="sphere" size="0.05" material="mat0" class="visual" name="l_upper_arm_visual1" />
                     <body name="l_elbow_link" pos="0 0 -0.2">
                       <inertial pos="0 0 -0.05" mass="1" fullinertia="0.001233333333 0.001233333333 0.0008 0 0 0" />
                       <joint name="l_elbow_pitch" type="hinge" axis="0 -1 0" damping="0.3" frictionloss="0.05" limited="true" range="0 2.5" />
+                      <geom name="l_elbow_link_self0" class="self" type="capsule" fromto="0 0 -0.1 0 0 0" size="0.04" />
                       <geom pos="0 0 -0.05" type="cylinder" size="0.04 0.05" material="mat3" class="visual" name="l_elbow_link_visual0" />
                       <body name="l_forearm" pos="0 0 -0.1">
                         <inertial pos="0 0 -0.09" mass="1.1" fullinertia="0.003306875 0.003306875 0.00067375 0 0 0" />
                         <joint name="l_forearm_yaw" type="hinge" axis="0 0 -1" damping="0.1" frictionloss="0.02" limited="true" range="-2 2" />
+                        <geom name="l_forearm_self0" class="self" type="capsule" fromto="0 0 -0.18 0 0 0" size="0.035" />
                         <geom pos="0 0 -0.09" type="cylinder" size="0.035 0.09" material="mat3" class="visual" name="l_forearm_visual0" />
                         <body name="l_wrist_link" pos="0 0 -0.18">
                           <inertial pos="0 0 0" mass="0.3" fullinertia="0.00012288 0.00012288 0.00012288 0 0 0" />
                           <joint name="l_wrist_pitch" type="hinge" axis="0 -1 0" damping="0.05" frictionloss="0.01" limited="true" range="-1.2 1.2" />
+                          <geom name="l_wrist_link_self0" class="self" type="sphere" pos="0 0 0" size="0.032" />
                           <geom pos="0 0 0" type="sphere" size="0.032" material="mat0" class="visual" name="l_wrist_link_visual0" />
                           <body name="l_hand" pos="0 0 0">
                             <inertial pos="0 0 -0.07875" mass="0.6" fullinertia="0.0007715625 0.00115125 0.0005146875 0 0 0" />
                             <joint name="l_wrist_roll" type="hinge" axis="-1 0 0" damping="0.05" frictionloss="0.01" limited="true" range="-1 1" />
+                            <geom name="l_hand_self0" class="self" type="capsule" fromto="-0.0375 0 -0.095 0.0375 0 -0.095" size="0.015" />
                             <geom pos="0 0 -0.03" type="cylinder" size="0.03 0.03" material="mat0" class="visual" name="l_hand_visual0" />
                             <geom pos="0 0 -0.095" type="box" size="0.0525 0.015 0.035" material="mat1" class="visual" name="l_hand_visual1" />
                             <geom pos="0 0 -0.095" type="box" size="0.0525 0.015 0.035" class="hand" name="l_hand_collision0" />
@@ -265,6 +283,90 @@
       </body>
     </body>
   </worldbody>
+  <contact>
+    <pair class="self" geom1="chest_self0" geom2="r_upper_arm_self0" />
+    <pair class="self" geom1="chest_self0" geom2="r_upper_arm_self1" />
+    <pair class="self" geom1="chest_self0" geom2="r_elbow_link_self0" />
+    <pair class="self" geom1="chest_self0" geom2="r_forearm_self0" />
+    <pair class="self" geom1="chest_self0" geom2="r_wrist_link_self0" />
+    <pair class="self" geom1="chest_self0" geom2="r_hand_self0" />
+    <pair class="self" geom1="chest_self0" geom2="l_upper_arm_self0" />
+    <pair class="self" geom1="chest_self0" geom2="l_upper_arm_self1" />
+    <pair class="self" geom1="chest_self0" geom2="l_elbow_link_self0" />
+    <pair class="self" geom1="chest_self0" geom2="l_forearm_self0" />
+    <pair class="self" geom1="chest_self0" geom2="l_wrist_link_self0" />
+    <pair class="self" geom1="chest_self0" geom2="l_hand_self0" />
+    <pair class="self" geom1="chest_self1" geom2="r_upper_arm_self0" />
+    <pair class="self" geom1="chest_self1" geom2="r_upper_arm_self1" />
+    <pair class="self" geom1="chest_self1" geom2="r_elbow_link_self0" />
+    <pair class="self" geom1="chest_self1" geom2="r_forearm_self0" />
+    <pair class="self" geom1="chest_self1" geom2="r_wrist_link_self0" />
+    <pair class="self" geom1="chest_self1" geom2="r_hand_self0" />
+    <pair class="self" geom1="chest_self1" geom2="l_upper_arm_self0" />
+    <pair class="self" geom1="chest_self1" geom2="l_upper_arm_self1" />
+    <pair class="self" geom1="chest_self1" geom2="l_elbow_link_self0" />
+    <pair class="self" geom1="chest_self1" geom2="l_forearm_self0" />
+    <pair class="self" geom1="chest_self1" geom2="l_wrist_link_self0" />
+    <pair class="self" geom1="chest_self1" geom2="l_hand_self0" />
+    <pair class="self" geom1="head_self0" geom2="r_upper_arm_self0" />
+    <pair class="self" geom1="head_self0" geom2="r_upper_arm_self1" />
+    <pair class="self" geom1="head_self0" geom2="r_elbow_link_self0" />
+    <pair class="self" geom1="head_self0" geom2="r_forearm_self0" />
+    <pair class="self" geom1="head_self0" geom2="r_wrist_link_self0" />
+    <pair class="self" geom1="head_self0" geom2="r_hand_self0" />
+    <pair class="self" geom1="head_self0" geom2="l_upper_arm_self0" />
+    <pair class="self" geom1="head_self0" geom2="l_upper_arm_self1" />
+    <pair class="self" geom1="head_self0" geom2="l_elbow_link_self0" />
+    <pair class="self" geom1="head_self0" geom2="l_forearm_self0" />
+    <pair class="self" geom1="head_self0" geom2="l_wrist_link_self0" />
+    <pair class="self" geom1="head_self0" geom2="l_hand_self0" />
+    <pair class="self" geom1="r_upper_arm_self0" geom2="r_wrist_link_self0" />
+    <pair class="self" geom1="r_upper_arm_self0" geom2="r_hand_self0" />
+    <pair class="self" geom1="r_upper_arm_self0" geom2="l_upper_arm_self0" />
+    <pair class="self" geom1="r_upper_arm_self0" geom2="l_upper_arm_self1" />
+    <pair class="self" geom1="r_upper_arm_self0" geom2="l_elbow_link_self0" />
+    <pair class="self" geom1="r_upper_arm_self0" geom2="l_forearm_self0" />
+    <pair class="self" geom1="r_upper_arm_self0" geom2="l_wrist_link_self0" />
+    <pair class="self" geom1="r_upper_arm_self0" geom2="l_hand_self0" />
+    <pair class="self" geom1="r_upper_arm_self1" geom2="r_wrist_link_self0" />
+    <pair class="self" geom1="r_upper_arm_self1" geom2="r_hand_self0" />
+    <pair class="self" geom1="r_upper_arm_self1" geom2="l_upper_arm_self0" />
+    <pair class="self" geom1="r_upper_arm_self1" geom2="l_upper_arm_self1" />
+    <pair class="self" geom1="r_upper_arm_self1" geom2="l_elbow_link_self0" />
+    <pair class="self" geom1="r_upper_arm_self1" geom2="l_forearm_self0" />
+    <pair class="self" geom1="r_upper_arm_self1" geom2="l_wrist_link_self0" />
+    <pair class="self" geom1="r_upper_arm_self1" geom2="l_hand_self0" />
+    <pair class="self" geom1="r_elbow_link_self0" geom2="r_hand_self0" />
+    <pair class="self" geom1="r_elbow_link_self0" geom2="l_upper_arm_self0" />
+    <pair class="self" geom1="r_elbow_link_self0" geom2="l_upper_arm_self1" />
+    <pair class="self" geom1="r_elbow_link_self0" geom2="l_elbow_link_self0" />
+    <pair class="self" geom1="r_elbow_link_self0" geom2="l_forearm_self0" />
+    <pair class="self" geom1="r_elbow_link_self0" geom2="l_wrist_link_self0" />
+    <pair class="self" geom1="r_elbow_link_self0" geom2="l_hand_self0" />
+    <pair class="self" geom1="r_forearm_self0" geom2="l_upper_arm_self0" />
+    <pair class="self" geom1="r_forearm_self0" geom2="l_upper_arm_self1" />
+    <pair class="self" geom1="r_forearm_self0" geom2="l_elbow_link_self0" />
+    <pair class="self" geom1="r_forearm_self0" geom2="l_forearm_self0" />
+    <pair class="self" geom1="r_forearm_self0" geom2="l_wrist_link_self0" />
+    <pair class="self" geom1="r_forearm_self0" geom2="l_hand_self0" />
+    <pair class="self" geom1="r_wrist_link_self0" geom2="l_upper_arm_self0" />
+    <pair class="self" geom1="r_wrist_link_self0" geom2="l_upper_arm_self1" />
+    <pair class="self" geom1="r_wrist_link_self0" geom2="l_elbow_link_self0" />
+    <pair class="self" geom1="r_wrist_link_self0" geom2="l_forearm_self0" />
+    <pair class="self" geom1="r_wrist_link_self0" geom2="l_wrist_link_self0" />
+    <pair class="self" geom1="r_wrist_link_self0" geom2="l_hand_self0" />
+    <pair class="self" geom1="r_hand_self0" geom2="l_upper_arm_self0" />
+    <pair class="self" geom1="r_hand_self0" geom2="l_upper_arm_self1" />
+    <pair class="self" geom1="r_hand_self0" geom2="l_elbow_link_self0" />
+    <pair class="self" geom1="r_hand_self0" geom2="l_forearm_self0" />
+    <pair class="self" geom1="r_hand_self0" geom2="l_wrist_link_self0" />
+    <pair class="self" geom1="r_hand_self0" geom2="l_hand_self0" />
+    <pair class="self" geom1="l_upper_arm_self0" geom2="l_wrist_link_self0" />
+    <pair class="self" geom1="l_upper_arm_self0" geom2="l_hand_self0" />
+    <pair class="self" geom1="l_upper_arm_self1" geom2="l_wrist_link_self0" />
+    <pair class="self" geom1="l_upper_arm_self1" geom2="l_hand_self0" />
+    <pair class="self" geom1="l_elbow_link_self0" geom2="l_hand_self0" />
+  </contact>
   <equality>
     <joint name="l_gripper_mimic" joint1="l_gripper_mimic" joint2="l_gripper" polycoef="0 1 0 0 0" />
   </equality>

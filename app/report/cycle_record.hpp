@@ -28,6 +28,16 @@ enum class Reaction : int {
   safe_hold = 2,  // a non-finite reading: the IK holds (damping) on the last finite reading
 };
 
+// the self-collision figures of a cycle (docs/self_collision.md): the smallest proxy distance (m)
+// and its pair (index into the collision model's pairs) at the reference and at the plant, MuJoCo's
+// self-contacts after the step, and the rows the IK's block gave
+struct SelfCollisionFigures {
+  double d_ref = 0.0, d_plant = 0.0;
+  int pair_ref = -1, pair_plant = -1;
+  int contacts = 0;
+  int rows = 0;
+};
+
 struct CycleRecord {
   std::int64_t k = 0;  // control cycle, from 0
   double t = 0.0;      // s: the time after the cycle's plant step, (k + 1) dt
@@ -70,6 +80,9 @@ struct CycleRecord {
   bool has_object = false;
   sim::ObjectFigures object;
   Vector6d spring_f = Vector6d::Zero();  // the commanded spring force f of (23)
+
+  bool has_self_collision = false;  // the run monitors self-collision
+  SelfCollisionFigures self_collision;
 };
 
 }  // namespace duet::app

@@ -69,6 +69,17 @@ std::vector<LogColumns> log_columns(const LogLayout& layout) {
                    log.value(static_cast<int>(of.torn));
                    log.value(static_cast<int>(of.dropped));
                  }});
+  if (layout.self_collision)
+    t.push_back({{"sc_d_ref", "sc_pair_ref", "sc_d_plant", "sc_pair_plant", "sc_contacts", "sc_rows"},
+                 [](R r, L log) {
+                   const SelfCollisionFigures& f = r.self_collision;
+                   log.value(f.d_ref);
+                   log.value(f.pair_ref);
+                   log.value(f.d_plant);
+                   log.value(f.pair_plant);
+                   log.value(f.contacts);
+                   log.value(f.rows);
+                 }});
   return t;
 }
 

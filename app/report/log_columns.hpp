@@ -32,6 +32,7 @@ struct LogLayout {
   std::vector<std::string> qp_joints;  // tau_<joint> columns
   bool timing = true;                  // the wall-clock columns
   bool object = false;                 // the obj_* columns
+  bool self_collision = false;         // the sc_* columns
 };
 
 // the table of log.csv's columns for `layout`

@@ -74,13 +74,18 @@ double push_max_recovery(const RunMetrics& m) {
   return x;
 }
 
+// the name of a pair index, "" for none
+json pair_name(const RunMetrics& m, int k) {
+  return k >= 0 ? json(m.setup().self_collision_pairs[static_cast<std::size_t>(k)]) : json(nullptr);
+}
+
 double peak_rss_mb() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: kB
 }
 
-enum class When { always, faults, object, object_measured };
+enum class When { always, faults, object, object_measured, self_collision };
 
 struct Figure {
   const char* name;  // dotted path in summary.json
@@ -143,6 +148,25 @@ const Figure kFigures[] = {
     {"faults.pushes_recovered", When::faults, true, [](const RunMetrics& m) { return json(pushes_recovered(m)); }},
     {"faults.push_max_excursion", When::faults, true, [](const RunMetrics& m) { return json(push_max_excursion(m)); }},
     {"faults.push_max_recovery_time", When::faults, true, [](const RunMetrics& m) { return json(push_max_recovery(m)); }},
+    {"self_collision.safety_distance", When::self_collision, true,
+     [](const RunMetrics& m) { return json(m.setup().self_collision_safety_distance); }},
+    {"self_collision.min_distance.reference", When::self_collision, true,
+     [](const RunMetrics& m) { return json(m.totals().sc_min_ref); }},
+    {"self_collision.min_distance.plant", When::self_collision, true,
+     [](const RunMetrics& m) { return json(m.totals().sc_min_plant); }},
+    {"self_collision.closest_pair.reference", When::self_collision, false,
+     [](const RunMetrics& m) { return pair_name(m, m.totals().sc_pair_ref); }},
+    {"self_collision.closest_pair.plant", When::self_collision, false,
+     [](const RunMetrics& m) { return pair_name(m, m.totals().sc_pair_plant); }},
+    {"self_collision.closest_time.reference", When::self_collision, true,
+     [](const RunMetrics& m) { return json(m.totals().sc_time_ref); }},
+    {"self_collision.closest_time.plant", When::self_collision, true,
+     [](const RunMetrics& m) { return json(m.totals().sc_time_plant); }},
+    {"self_collision.reference_samples_below_safety", When::self_collision, true,
+     [](const RunMetrics& m) { return json(m.totals().sc_ref_below_safety); }},
+    {"self_collision.contact_cycles", When::self_collision, true,
+     [](const RunMetrics& m) { return json(m.totals().sc_contact_cycles); }},
+    {"self_collision.max_rows", When::self_collision, true, [](const RunMetrics& m) { return json(m.totals().sc_max_rows); }},
     {"object.type", When::object, false, [](const RunMetrics& m) { return json(*m.setup().object_type); }},
     {"object.torn", When::object, true, [](const RunMetrics& m) { return json(m.totals().object.torn); }},
     {"object.tear_time", When::object, true,
@@ -182,6 +206,7 @@ bool exists(When w, const RunMetrics& m) {
     case When::faults: return m.faults().any();
     case When::object: return m.setup().object_type.has_value();
     case When::object_measured: return m.setup().object_type.has_value() && m.totals().object_force.count() > 0;
+    case When::self_collision: return !m.setup().self_collision_pairs.empty();
   }
   return false;
 }
@@ -252,6 +277,14 @@ void RunMetrics::add(const CycleRecord& r) {
     m.max_iterations = std::max(m.max_iterations, r.iterations);
     m.solve_us.add(r.solve_us);
     m.cycle_us.add(r.cycle_us);
+  }
+  if (r.has_self_collision) {
+    const SelfCollisionFigures& f = r.self_collision;
+    if (f.d_ref < m.sc_min_ref) m.sc_min_ref = f.d_ref, m.sc_pair_ref = f.pair_ref, m.sc_time_ref = r.t;
+    if (f.d_plant < m.sc_min_plant) m.sc_min_plant = f.d_plant, m.sc_pair_plant = f.pair_plant, m.sc_time_plant = r.t;
+    m.sc_contact_cycles += f.contacts > 0;
+    m.sc_ref_below_safety += f.d_ref < setup_.self_collision_safety_distance;
+    m.sc_max_rows = std::max(m.sc_max_rows, f.rows);
   }
   m.sq_track += (r.X_A.translation() - r.X_des_A.translation()).squaredNorm();
   const VectorXd& ql = setup_.q_low;

@@ -29,6 +29,9 @@ struct MetricsSetup {
   VectorXd q_low, q_high;                  // joint limits
   Vector6d tolerance = Vector6d::Zero();   // Δd of the band
   Vector6d spring_f = Vector6d::Zero();    // the commanded spring force before any phase
+  // the self-collision pairs' names ("link_a/link_b"), when the run monitors self-collision
+  std::vector<std::string> self_collision_pairs;
+  double self_collision_safety_distance = 0.0;  // d_s, m
 };
 
 class RunMetrics {
@@ -63,6 +66,13 @@ class RunMetrics {
     Vector6d spring_commanded = Vector6d::Zero();
     double wall_s = 0.0;
     bool interrupted = false;
+    // self-collision: the smallest distance and its pair (reference, plant), the cycles with MuJoCo
+    // self-contacts, the most rows the block gave
+    double sc_min_ref = std::numeric_limits<double>::infinity(), sc_min_plant = std::numeric_limits<double>::infinity();
+    int sc_pair_ref = -1, sc_pair_plant = -1;
+    double sc_time_ref = 0.0, sc_time_plant = 0.0;
+    std::int64_t sc_contact_cycles = 0, sc_ref_below_safety = 0;
+    int sc_max_rows = 0;
     sim::ObjectFigures object;
   };
   const Totals& totals() const { return m_; }

@@ -1,6 +1,9 @@
 #include "closed_loop.hpp"
 
+#include "collision_spec.hpp"
 #include "duet/ik/measured_pose.hpp"
+#include "duet/ik/self_collision.hpp"
+#include "paths.hpp"
 
 namespace duet::app {
 namespace {
@@ -10,8 +13,23 @@ namespace {
 // faults.model_error (docs/faults.md).
 RobotSetup& prepare_plant(RobotSetup& robot, const Scenario& s) {
   robot.plant.set_timestep(s.ik.dt / s.substeps);
+  robot.plant.set_self_contacts(s.plant_self_contacts);
   apply_model_error(s.faults.model_error, robot.qp_set, robot.plant);
   return robot;
+}
+
+// models/self_collision.yaml's proxies and pairs on the controller's model, when monitored
+std::unique_ptr<collision::CollisionModel> load_self_collision(const Scenario& s, const RobotModel& model) {
+  if (!s.self_collision_monitored()) return nullptr;
+  const collision::CollisionSpec spec = read_collision_spec(data_path(s.self_collision_model).string());
+  return std::make_unique<collision::CollisionModel>(collision::CollisionModel::from_urdf(model, spec));
+}
+
+// the IK's blocks beyond the built-in ones: the self-collision rows when enabled at set-up
+ik::ConstraintBlocks extra_blocks(const Scenario& s, const RobotModel& model, const collision::CollisionModel* cm) {
+  ik::ConstraintBlocks blocks;
+  if (s.ik.self_collision.enabled) blocks.push_back(std::make_unique<ik::SelfCollisionBlock>(model, *cm));
+  return blocks;
 }
 
 }  // namespace
@@ -19,7 +37,8 @@ RobotSetup& prepare_plant(RobotSetup& robot, const Scenario& s) {
 ClosedLoop::ClosedLoop(const Scenario& s, RobotSetup& robot)
     : s_(s),
       robot_(prepare_plant(robot, s)),
-      ik_(robot.model, s.ik),
+      self_collision_(load_self_collision(s, robot.model)),
+      ik_(robot.model, s.ik, extra_blocks(s, robot.model, self_collision_.get())),
       stabilizer_(robot.model, control::StabilizerGains::uniform(robot.model.nv(), s.stabilizer_omega)),
       object_(sim::make_scene_object(s.object, robot.plant)),
       sensors_(s.faults, robot.qp_joints, s.seed, s.ik.dt),
@@ -33,6 +52,10 @@ ClosedLoop::ClosedLoop(const Scenario& s, RobotSetup& robot)
   robot.plant.read_q(robot.qp_set, q_good_);  // the last finite reading: at power-on, the start state
   robot.plant.read_qd(robot.qp_set, qd_good_);
   rec_.has_object = object_ != nullptr;
+  if (self_collision_) {
+    self_collision_monitor_ = std::make_unique<SelfCollisionMonitor>(robot.model, *self_collision_);
+    rec_.has_self_collision = true;
+  }
   rec_.X_des_A = ik_.X_ref_primary();
   rec_.X_des_B = ik_.X_ref_secondary();
 }
@@ -48,6 +71,10 @@ const CycleRecord& ClosedLoop::initial_record() {
   rec_.mode = ik_.settings().mode;
   rec_.q_ref = ik_.q_ref();
   rec_.spring_f = ik_.settings().spring_f;
+  if (self_collision_monitor_) {
+    robot_.plant.read_q(robot_.qp_set, rec_.q_plant);
+    self_collision_monitor_->measure(rec_.q_ref, rec_.q_plant, robot_.plant, rec_.self_collision);
+  }
   return rec_;
 }
 
@@ -112,6 +139,7 @@ const CycleRecord& ClosedLoop::step(std::int64_t k, const ik::HandTargets& targe
   rec_.active = rep.active_rows + rep.active_bounds;
   rec_.solve_us = rep.solve_time_us;
   rec_.cycle_us = rep.cycle_time_us;
+  rec_.self_collision.rows = rep.self_collision_rows;
 
   if (pushes_.apply(robot_.plant, t)) rec_.fault |= kFaultPush;
   const sim::StepStatus st = robot_.plant.step(s_.substeps);
@@ -147,6 +175,7 @@ void ClosedLoop::measure_after_step() {
   rec_.spring_f = ik_.settings().spring_f;
   rec_.q_ref = ik_.q_ref();
   robot_.plant.read_q(robot_.qp_set, rec_.q_plant);
+  if (self_collision_monitor_) self_collision_monitor_->measure(rec_.q_ref, rec_.q_plant, robot_.plant, rec_.self_collision);
 }
 
 }  // namespace duet::app

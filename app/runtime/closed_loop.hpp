@@ -24,6 +24,7 @@
 #include "faults.hpp"
 #include "robot_setup.hpp"
 #include "scenario.hpp"
+#include "self_collision_monitor.hpp"
 
 namespace duet::app {
 
@@ -44,6 +45,8 @@ class ClosedLoop {
   const CycleRecord& initial_record();
   const CycleRecord& record() const { return rec_; }
 
+  // the self-collision model, or nullptr when the scenario does not monitor it
+  const collision::CollisionModel* self_collision() const { return self_collision_.get(); }
   ik::BimanualIK& ik() { return ik_; }
   const ik::BimanualIK& ik() const { return ik_; }
   sim::SceneObject* object() { return object_.get(); }
@@ -59,7 +62,10 @@ class ClosedLoop {
 
   const Scenario& s_;
   RobotSetup& robot_;
+  // the self-collision model, when the scenario monitors self-collision (before ik_: its block uses it)
+  std::unique_ptr<collision::CollisionModel> self_collision_;
   ik::BimanualIK ik_;
+  std::unique_ptr<SelfCollisionMonitor> self_collision_monitor_;
   control::InverseDynamicsStabilizer stabilizer_;
   std::unique_ptr<sim::SceneObject> object_;
   SensorChannel sensors_;

@@ -98,6 +98,10 @@ MetricsSetup metrics_setup(const Scenario& s, const RobotSetup& robot, const Clo
   m.q_high = robot.model.q_high();
   m.tolerance = loop.ik().settings().delta_d;
   m.spring_f = loop.ik().settings().spring_f;
+  if (const collision::CollisionModel* cm = loop.self_collision()) {
+    for (int k = 0; k < static_cast<int>(cm->pairs().size()); ++k) m.self_collision_pairs.push_back(cm->pair_name(k));
+    m.self_collision_safety_distance = s.ik.self_collision.safety_distance;
+  }
   return m;
 }
 
@@ -117,7 +121,8 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   const fs::path out(result.out_dir);
   write_text(out / "scenario.yaml", s.resolved_yaml());
   RunLog log;
-  log.open((out / "log.csv").string(), {robot.qp_joints, opt.timing, loop.object() != nullptr});
+  log.open((out / "log.csv").string(), {robot.qp_joints, opt.timing, loop.object() != nullptr,
+                                        loop.self_collision() != nullptr});
   FrameScheduler frames(opt.render, out, robot.plant, robot.qp_set, s.duration, opt.quiet);
   RunMetrics metrics(metrics_setup(s, robot, loop), s.faults);
 

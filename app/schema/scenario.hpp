@@ -91,6 +91,12 @@ struct Scenario {
   std::string mjcf = "models/duet_scene.xml";
   std::string urdf = "models/duet.urdf";
   std::string home = "models/home_pose.yaml";
+  std::string self_collision_model = "models/self_collision.yaml";
+  // log and summarise the self-collision distances (reference and plant) and the plant's
+  // self-contacts; also whenever ik.self_collision.enabled (docs/self_collision.md)
+  bool report_self_collision = false;
+  bool plant_self_contacts = true;  // the MJCF's self-contact pairs checked by the plant
+  bool self_collision_monitored() const { return report_self_collision || ik.self_collision.enabled; }
 
   // the controller (SPEC §2; Table II defaults): control.dt is ik.dt, the controller period
   ik::IKSettings ik = scenario_ik_defaults();

@@ -207,9 +207,14 @@ std::vector<Setting> top_and_model_rows() {
       text("model.urdf", [](Scenario& s) { return &s.urdf; }, "the robot for the controller (single source of kinematics)",
            true),
       text("model.home", [](Scenario& s) { return &s.home; }, "home posture, joint → value", true),
+      text("model.self_collision", [](Scenario& s) { return &s.self_collision_model; },
+           "self-collision proxies and pairs (docs/self_collision.md)", true),
       numbers("control.dt", 1, [](Scenario& s) { return &s.ik.dt; }, 1e-4, 0.02, "s", "controller period Δt"),
       integer<int>("control.substeps", [](Scenario& s) { return &s.substeps; }, 1, 100,
                    "plant steps per control cycle (plant timestep = dt / substeps)"),
+      flag("plant.self_contacts", [](Scenario& s) { return &s.plant_self_contacts; },
+           "the plant checks the arm, torso, head and hand self-contact pairs of the MJCF (docs/self_collision.md); "
+           "false: none, as before they existed"),
   };
 }
 
@@ -280,6 +285,18 @@ std::vector<Setting> ik_constraint_rows() {
                 "ik.damper.xi", 1, [](Scenario& s) { return &s.ik.xi; }, [](Scenario& s) { return &s.ik.joint_xi; }),
       numbers("ik.joint_limits.qdd_max", 1, [](Scenario& s) { return &s.ik.qdd_max; }, 1e-3, 1e6, "rad/s²",
               "|q̈| cap, intersected with the damper's bounds (docs/controller.md)", 1.0, "off"),
+      flag("ik.self_collision.enabled", [](Scenario& s) { return &s.ik.self_collision.enabled; },
+           "self-collision rows: the damper (5)-(6) on every pair's distance closer than the influence distance "
+           "(docs/self_collision.md)"),
+      numbers("ik.self_collision.safety_distance", 1, [](Scenario& s) { return &s.ik.self_collision.safety_distance; },
+              0.0, 0.5, "m", "d_s: no control sample of the reference brings two proxies closer"),
+      numbers("ik.self_collision.influence_distance", 1,
+              [](Scenario& s) { return &s.ik.self_collision.influence_distance; }, 1e-3, 1.0, "m",
+              "d_i > d_s: the pairs closer than this get a row"),
+      numbers("ik.self_collision.omega_n", 1, [](Scenario& s) { return &s.ik.self_collision.omega_n; }, 1e-3, 1e4,
+              "rad/s", "ω_n of the self-collision damper"),
+      numbers("ik.self_collision.xi", 1, [](Scenario& s) { return &s.ik.self_collision.xi; }, 1.0, 100.0, "",
+              "ξ of the self-collision damper"),
       numbers("ik.slack_weight", 1, [](Scenario& s) { return &s.ik.slack_weight; }, 1e-6, 1e12, "",
               "ρ: weight of the band's slack in the relaxed QP of an infeasible cycle"),
       numbers("ik.hold_damping", 1, [](Scenario& s) { return &s.ik.hold_damping; }, 0.0, 1e4, "1/s",
@@ -301,6 +318,9 @@ std::vector<Setting> qp_and_other_rows() {
                    "scans of one constraint matrix in double before its float copy is built"),
       numbers("stabilizer.omega", 1, [](Scenario& s) { return &s.stabilizer_omega; }, 0.0, 1e3, "rad/s",
               "torque stabilizer: K_p = ω², K_d = 2ω"),
+      flag("report.self_collision", [](Scenario& s) { return &s.report_self_collision; },
+           "log and summarise the self-collision distances and the plant's self-contacts (on whenever "
+           "ik.self_collision.enabled)"),
       integer<int>("log.every", [](Scenario& s) { return &s.log_every; }, 1, 1e6, "write every N-th control cycle to log.csv"),
   };
 }

@@ -101,6 +101,12 @@ Plant Plant::load(const std::string& path) {
   Plant plant(std::move(model), DataPtr(d));
   plant.path_ = path;
   const mjModel* m = plant.model_.get();
+  plant.npair_ = m->npair;
+  plant.self_geom_.assign(static_cast<size_t>(m->ngeom), 0);
+  for (int g = 0; g < m->ngeom; ++g) {
+    const char* gname = mj_id2name(m, mjOBJ_GEOM, g);
+    plant.self_geom_[static_cast<size_t>(g)] = gname && std::string(gname).find("_self") != std::string::npos;
+  }
 
   // actuated joints: one motor per 1-DoF joint, gear 1, torque limit = ctrlrange, user = [q̇_max, c]
   plant.joint_actuator_.assign(static_cast<size_t>(m->njnt), -1);
@@ -310,6 +316,25 @@ void Plant::forward() {
 void Plant::clear_warnings() {
   for (int w = 0; w < mjNWARNING; ++w) data_->warning[w].number = 0;
   take_mujoco_warnings();
+}
+
+void Plant::set_self_contacts(bool on) {
+  if (!on) {
+    for (int i = 0; i < npair_; ++i)
+      if (!self_geom_[static_cast<size_t>(model_->pair_geom1[i])] || !self_geom_[static_cast<size_t>(model_->pair_geom2[i])])
+        throw InputError(path_, "plant.self_contacts", "the model has explicit contact pairs that are not self-contacts");
+  }
+  // mj_collision checks the first npair explicit pairs: all of them, or none
+  model_->npair = on ? npair_ : 0;
+}
+
+int Plant::self_contacts() const {
+  int n = 0;
+  for (int i = 0; i < data_->ncon; ++i) {
+    const mjContact& c = data_->contact[i];
+    n += self_geom_[static_cast<size_t>(c.geom1)] && self_geom_[static_cast<size_t>(c.geom2)];
+  }
+  return n;
 }
 
 }  // namespace duet::sim

@@ -118,6 +118,14 @@ class Plant {
   Isometry3d hand_pose_base(Hand hand) const;
   int site_id(Hand hand) const { return hand == Hand::right ? site_r_ee_ : site_l_ee_; }
 
+  // The robot's self-contacts after the last step: MuJoCo's contacts between two self-contact geoms
+  // (named <link>_self<k>, colliding through the model's explicit <pair>s; docs/self_collision.md).
+  int self_contacts() const;
+  // Self-contacts on (the model's explicit pairs, all of them self-contact pairs) or off (no pair is
+  // checked: the plant as it was without them, byte for byte). Throws InputError when switching off
+  // a model whose explicit pairs are not all self-contact pairs.
+  void set_self_contacts(bool on);
+
   // Sets q and q̇ of `set` (others unchanged), then recomputes the derived quantities (mj_forward).
   void set_joint_state(const JointSet& set, const Eigen::Ref<const VectorXd>& q, const Eigen::Ref<const VectorXd>& qd);
   // Sets the free base (pose X_WB, zero velocity), then mj_forward.
@@ -145,6 +153,8 @@ class Plant {
   int site_r_ee_ = -1;
   int site_l_ee_ = -1;
   int home_key_ = -1;
+  std::vector<char> self_geom_;  // per geom: a self-contact geom
+  int npair_ = 0;                // the model's explicit pairs
   int diverged_warning_ = -1;  // the mjtWarning of a divergence, until the state is set again
   std::string path_;
 };
