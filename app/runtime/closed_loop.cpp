@@ -21,8 +21,13 @@ RobotSetup& prepare_plant(RobotSetup& robot, const Scenario& s) {
 // models/self_collision.yaml's proxies and pairs on the controller's model, when monitored
 std::unique_ptr<collision::CollisionModel> load_self_collision(const Scenario& s, const RobotModel& model) {
   if (!s.self_collision_monitored()) return nullptr;
-  const collision::CollisionSpec spec = read_collision_spec(data_path(s.self_collision_model).string());
-  return std::make_unique<collision::CollisionModel>(collision::CollisionModel::from_urdf(model, spec));
+  const std::string path = data_path(s.self_collision_model).string();
+  const collision::CollisionSpec spec = read_collision_spec(path);
+  try {
+    return std::make_unique<collision::CollisionModel>(collision::CollisionModel::from_urdf(model, spec));
+  } catch (const InputError& e) {
+    throw InputError(path, "", e.what());  // a link the URDF does not have, named with the spec's file
+  }
 }
 
 // the IK's blocks beyond the built-in ones: the self-collision rows when enabled at set-up

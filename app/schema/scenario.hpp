@@ -95,7 +95,9 @@ struct Scenario {
   // log and summarise the self-collision distances (reference and plant) and the plant's
   // self-contacts; also whenever ik.self_collision.enabled (docs/self_collision.md)
   bool report_self_collision = false;
-  bool plant_self_contacts = true;  // the MJCF's self-contact pairs checked by the plant
+  // the MJCF's self-contact pairs checked by the plant; off by default: E1's Table I sine drives the
+  // left arm through the chest (docs/self_collision.md), and the shipped runs stay as they were
+  bool plant_self_contacts = false;
   bool self_collision_monitored() const { return report_self_collision || ik.self_collision.enabled; }
 
   // the controller (SPEC §2; Table II defaults): control.dt is ik.dt, the controller period

@@ -214,7 +214,7 @@ std::vector<Setting> top_and_model_rows() {
                    "plant steps per control cycle (plant timestep = dt / substeps)"),
       flag("plant.self_contacts", [](Scenario& s) { return &s.plant_self_contacts; },
            "the plant checks the arm, torso, head and hand self-contact pairs of the MJCF (docs/self_collision.md); "
-           "false: none, as before they existed"),
+           "false: none (the plant as it was without them)"),
   };
 }
 

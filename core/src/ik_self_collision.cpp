@@ -54,7 +54,7 @@ void SelfCollisionBlock::compute(const CycleState& state, BlockSlice out, CycleR
     const collision::DistanceRates rates = collision::jacobian(cm_, state.model, state.data, cd_, k, row_);
     // (5)-(6) on d_ij, one-sided (d_high = ∞), with the look-ahead rows of the band
     bool conflict = false;
-    const DamperBounds b = damper_with_lookahead(cd_.pairs[k].d, rates.d_dot, d_s_, kInf, omega_n_, xi_, lookahead_,
+    const DamperBounds b = damper_with_lookahead(cd_.pairs[k].d, rates.d_dot, d_s_ + kMargin, kInf, omega_n_, xi_, lookahead_,
                                                  dt_, conflict);
     report.lookahead_conflicts += conflict ? 1 : 0;
     C.row(i) = row_;

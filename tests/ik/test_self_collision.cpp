@@ -85,7 +85,7 @@ TEST(SelfCollision, RowsAreTheDampedDistanceJacobiansOfTheClosestPairs) {
     EXPECT_EQ(block.row_pairs()[i], k);
     const collision::DistanceRates r = collision::jacobian(cm, m, data, cd, k, row);
     bool conflict = false;
-    const DamperBounds b = damper_with_lookahead(cd.pairs[k].d, r.d_dot, 0.02, inf, 20.0, 1.0, true, 1e-3, conflict);
+    const DamperBounds b = damper_with_lookahead(cd.pairs[k].d, r.d_dot, 0.02 + 1e-6, inf, 20.0, 1.0, true, 1e-3, conflict);
     EXPECT_LT((ik.problem().C.row(place.offset + i) - row).norm(), 1e-12);
     EXPECT_NEAR(ik.problem().l[place.offset + i], b.lower - r.drift, 1e-9);
     EXPECT_EQ(ik.problem().u[place.offset + i], inf);
@@ -118,7 +118,7 @@ TEST(SelfCollision, ReferenceDrivenIntoTheChestNeverComesCloserThanTheSafetyDist
     }
   }
   EXPECT_LT(d_min[0], 0.0);           // without the rows the hand goes into the chest
-  EXPECT_GE(d_min[1], 0.02 - 1e-6);   // with them no sample comes closer than d_s
+  EXPECT_GE(d_min[1], 0.02);          // with them no sample comes closer than d_s
   EXPECT_LT(d_min[1], 0.02 + 2e-3);   // and the hand does come up to it
 }
 

@@ -3,8 +3,10 @@
 // closer than the influence distance d_i, the second-order damper (5)-(6) on its distance d_ij,
 // one-sided, keeping d_ij ≥ d_s, with the discrete-time look-ahead of the band rows:
 //
-//   (∂d_ij/∂q) q̈ ≥ max(ω_n²(d_s − d) − 2ξω_n ḋ, 2(d_s − d − ḋΔt)/Δt², invariant-set row) − drift_ij
+//   (∂d_ij/∂q) q̈ ≥ max(ω_n²(d_s' − d) − 2ξω_n ḋ, 2(d_s' − d − ḋΔt)/Δt², invariant-set row) − drift_ij
 //
+// with d_s' = d_s + margin, the margin covering the O(Δt³) error of the look-ahead on the nonlinear
+// d_ij(q) as the band's margin does (so that no sample comes closer than d_s itself)
 // (constraints.hpp's damper_with_lookahead with d_high = ∞). The rows are hard (not relaxable): when
 // they conflict with the bimanual band, the least-violation QP relaxes the band. A fixed number of
 // rows (max_pairs), filled with the closest pairs inside d_i, the others written free; the cycle's
@@ -38,6 +40,7 @@ class SelfCollisionBlock final : public ConstraintBlock {
   int max_pairs_;
   double d_s_ = 0.02, d_i_ = 0.06, omega_n_ = 20.0, xi_ = 1.0, dt_ = 1e-3;
   bool lookahead_ = true;
+  static constexpr double kMargin = 1e-6;  // [NUMERIC] m: 50x the O(Δt³) error seen in E1 (2e-11 m)
   collision::CollisionData cd_;
   std::vector<int> order_, row_pairs_;
   Eigen::RowVectorXd row_;

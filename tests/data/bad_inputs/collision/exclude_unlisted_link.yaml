@@ -1,0 +1,2 @@
+links: [chest, r_hand]
+exclude: [[chest, head]]
