@@ -26,7 +26,10 @@ std::unique_ptr<collision::CollisionModel> load_self_collision(const Scenario& s
   try {
     return std::make_unique<collision::CollisionModel>(collision::CollisionModel::from_urdf(model, spec));
   } catch (const InputError& e) {
-    throw InputError(path, "", e.what());  // a link the URDF does not have, named with the spec's file
+    // a link the URDF does not have: named with the spec's file, the URDF after it
+    std::string what = e.what();
+    if (what.rfind(e.where() + ": ", 0) == 0) what = what.substr(e.where().size() + 2);
+    throw InputError(path, "", what + " (" + e.where() + ")");
   }
 }
 

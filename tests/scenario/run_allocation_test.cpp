@@ -23,11 +23,8 @@ namespace fs = std::filesystem;
 using duet::test::g_allocations;
 using duet::test::g_counting;
 
-TEST(RunCycle, AllocatesNothingOnceSized) {
-  if (!DUET_COUNT_MALLOC) GTEST_SKIP() << "the sanitizer owns malloc";
-  const Scenario s = load_scenario(DUET_SOURCE_DIR "/scenarios/e1_tracking_constrained.yaml",
-                                   {"faults.latency=2", "faults.drop_rate=0.05", "faults.noise.position=1e-4",
-                                    "faults.push={hand: right, force: [0, 5, 0], start: 0.05, duration: 0.1}"});
+// cycles [20, last) of `s` allocate nothing (the first 20 enter the phase and size everything)
+void expect_no_allocation(const Scenario& s, std::int64_t last) {
   RobotSetup robot = RobotSetup::load(s.urdf, s.mjcf, s.home);
   ClosedLoop loop(s, robot);
   PhaseSequencer phases(s, loop);
@@ -36,10 +33,12 @@ TEST(RunCycle, AllocatesNothingOnceSized) {
   ms.joint_names = robot.model.joint_names();
   ms.q_low = robot.model.q_low();
   ms.q_high = robot.model.q_high();
+  if (const collision::CollisionModel* cm = loop.self_collision())
+    for (int k = 0; k < static_cast<int>(cm->pairs().size()); ++k) ms.self_collision_pairs.push_back(cm->pair_name(k));
   RunMetrics metrics(ms, s.faults);
   const fs::path file = fs::temp_directory_path() / ("duet_run_allocation_" + std::to_string(::getpid()) + ".csv");
   RunLog log;
-  log.open(file.string(), {robot.qp_joints, true, false});
+  log.open(file.string(), {robot.qp_joints, true, false, loop.self_collision() != nullptr});
   ik::HandTargets targets;
   const auto cycle = [&](std::int64_t k) {
     const double t = static_cast<double>(k) * s.ik.dt;
@@ -61,13 +60,31 @@ TEST(RunCycle, AllocatesNothingOnceSized) {
   g_allocations = 0;
   g_counting = true;
   bool ok = true;
-  for (std::int64_t k = 20; k < 220; ++k) ok = cycle(k) && ok;  // through the push (50-150 ms)
+  for (std::int64_t k = 20; k < last; ++k) ok = cycle(k) && ok;
   g_counting = false;
   EXPECT_TRUE(ok);
   EXPECT_EQ(g_allocations.load(), 0);
-  EXPECT_GT(loop.record().t, 0.2);
+  EXPECT_GT(loop.record().t, 1e-3 * static_cast<double>(last - 20));
   log.close();
   fs::remove(file);
+}
+
+TEST(RunCycle, AllocatesNothingOnceSized) {
+  if (!DUET_COUNT_MALLOC) GTEST_SKIP() << "the sanitizer owns malloc";
+  const Scenario s = load_scenario(DUET_SOURCE_DIR "/scenarios/e1_tracking_constrained.yaml",
+                                   {"faults.latency=2", "faults.drop_rate=0.05", "faults.noise.position=1e-4",
+                                    "faults.push={hand: right, force: [0, 5, 0], start: 0.05, duration: 0.1}"});
+  expect_no_allocation(s, 220);  // through the push (50-150 ms)
+}
+
+TEST(RunCycle, AllocatesNothingWithSelfCollisionRowsAndContacts) {
+  // the rows, the monitor, the sc_* columns and the plant's self-contacts: e3 on from the start of
+  // the pull-in (rows from the first cycle: the upper arms are within d_i of the chest at home),
+  // e3 off through its first self-contacts
+  if (!DUET_COUNT_MALLOC) GTEST_SKIP() << "the sanitizer owns malloc";
+  expect_no_allocation(load_scenario(DUET_SOURCE_DIR "/scenarios/e3_self_collision_on.yaml", {}), 600);
+  const Scenario off = load_scenario(DUET_SOURCE_DIR "/scenarios/e3_self_collision_off.yaml", {});
+  expect_no_allocation(off, 2600);
 }
 
 }  // namespace

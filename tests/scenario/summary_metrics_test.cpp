@@ -1,6 +1,6 @@
 // The figures an expect: line may name (summary_metrics(), checked by load_scenario, from the run
-// metrics' figure table) are exactly the figures a run writes: a press run with an object and faults
-// has every one of them in its summary, and every figure in its summary is one of them.
+// metrics' figure table) are exactly the figures a run writes: a press run with an object, faults and
+// the self-collision report has every one of them in its summary, and every figure in its summary is one of them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 TEST(SummaryMetrics, EveryNameIsInARunsSummary) {
   const Scenario s = load_scenario(DUET_SOURCE_DIR "/scenarios/e2_press_constrained.yaml",
                                    {"faults.push={hand: right, force: [0, 0, 2], start: 5, duration: 0.1}",
-                                    "faults.latency=1"});
+                                    "faults.latency=1", "report.self_collision=true"});
   RunOptions opt;
   opt.out_dir = (fs::temp_directory_path() / "duet_summary_metrics").string();
   opt.quiet = true;
