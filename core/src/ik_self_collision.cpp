@@ -52,13 +52,14 @@ void SelfCollisionBlock::compute(const CycleState& state, BlockSlice out, CycleR
     const int k = order_[i];
     row_pairs_[i] = k;
     const collision::DistanceRates rates = collision::jacobian(cm_, state.model, state.data, cd_, k, row_);
-    // (5)-(6) on d_ij, one-sided (d_high = ∞), with the look-ahead rows of the band
-    bool conflict = false;
-    const DamperBounds b = damper_with_lookahead(cd_.pairs[k].d, rates.d_dot, d_s_ + kMargin, kInf, omega_n_, xi_, lookahead_,
-                                                 dt_, conflict);
-    report.lookahead_conflicts += conflict ? 1 : 0;
+    // (5)-(6) on d_ij, one-sided (d_high = ∞), and the position look-ahead: d(t + Δt) ≥ d_s' with q̈
+    // held. Not the band's invariant-set row: one-sided, it always "meets" the others and would ask
+    // for the whole return into the set in one step (beyond the T-N rows when approaching fast)
+    const double d = cd_.pairs[k].d, d_low = d_s_ + kMargin;
+    double bound = damper_bounds(d, rates.d_dot, d_low, kInf, omega_n_, xi_).lower;
+    if (lookahead_) bound = std::max(bound, lookahead_bounds(d, rates.d_dot, d_low, kInf, dt_).lower);
     C.row(i) = row_;
-    lower[i] = b.lower - rates.drift;
+    lower[i] = bound - rates.drift;
     upper[i] = kInf;
   }
   report.self_collision_rows = rows_used_;

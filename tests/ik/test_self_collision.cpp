@@ -84,8 +84,10 @@ TEST(SelfCollision, RowsAreTheDampedDistanceJacobiansOfTheClosestPairs) {
     const int k = order[i];
     EXPECT_EQ(block.row_pairs()[i], k);
     const collision::DistanceRates r = collision::jacobian(cm, m, data, cd, k, row);
-    bool conflict = false;
-    const DamperBounds b = damper_with_lookahead(cd.pairs[k].d, r.d_dot, 0.02 + 1e-6, inf, 20.0, 1.0, true, 1e-3, conflict);
+    const double d_s = 0.02 + 1e-6;  // d_s and the rows' margin
+    const DamperBounds b{std::max(damper_bounds(cd.pairs[k].d, r.d_dot, d_s, inf, 20.0, 1.0).lower,
+                                  lookahead_bounds(cd.pairs[k].d, r.d_dot, d_s, inf, 1e-3).lower),
+                         inf};
     EXPECT_LT((ik.problem().C.row(place.offset + i) - row).norm(), 1e-12);
     EXPECT_NEAR(ik.problem().l[place.offset + i], b.lower - r.drift, 1e-9);
     EXPECT_EQ(ik.problem().u[place.offset + i], inf);
@@ -120,6 +122,52 @@ TEST(SelfCollision, ReferenceDrivenIntoTheChestNeverComesCloserThanTheSafetyDist
   EXPECT_LT(d_min[0], 0.0);           // without the rows the hand goes into the chest
   EXPECT_GE(d_min[1], 0.02);          // with them no sample comes closer than d_s
   EXPECT_LT(d_min[1], 0.02 + 2e-3);   // and the hand does come up to it
+}
+
+TEST(SelfCollision, WhenTheBandConflictsWithTheRowsTheBandRelaxes) {
+  // d_i = 0.1 m: the band pulls the hands together fast, and with the default 0.06 m the damper starts
+  // braking too late for the T-N rows (59 cycles find no solution and hold, docs/self_collision.md)
+  const double D_I = 0.1;
+  // a relative target with both hands at one place: the band would close them onto each other, the
+  // rows keep the hands' proxies d_s apart; the least-violation QP gives the band its slack
+  const RobotModel& m = duet_model();
+  const collision::CollisionModel& cm = duet_collision_model();
+  int hands = -1;
+  for (int k = 0; k < static_cast<int>(cm.pairs().size()); ++k)
+    if (cm.pair_name(k) == "r_hand/l_hand") hands = k;
+  ASSERT_GE(hands, 0);
+  double d_min[2] = {1.0, 1.0};
+  int relaxed[2] = {0, 0}, held[2] = {0, 0};
+  double last_margin[2] = {0.0, 0.0};
+  for (const bool on : {false, true}) {
+    IKSettings s;
+    s.self_collision.enabled = on;
+    s.self_collision.influence_distance = D_I;
+    BimanualIK ik(m, s, on ? self_collision_blocks(8) : ConstraintBlocks{});
+    ik.reset(test::home_q());
+    HandTargets h;
+    h.X_des_primary = ik.X_ref_primary();
+    Isometry3d T = ik.relative_target();
+    T.translation().setZero();  // the hands' frames at one point, the palms as at home
+    ik.set_relative_target(T);
+    RobotData data(m);
+    collision::CollisionData cd(cm, m.nv());
+    for (int k = 0; k < 3000; ++k) {
+      const CycleReport& r = ik.step(h);
+      relaxed[on] += r.outcome == CycleOutcome::Relaxed;
+      held[on] += r.outcome == CycleOutcome::Held;
+      forward_kinematics(m, data, ik.q_ref(), ik.qd_ref());
+      collision::compute(cm, m, data, cd);
+      d_min[on] = std::min(d_min[on], cd.pairs[hands].d);
+    }
+    last_margin[on] = ik.margin().minCoeff();
+  }
+  EXPECT_LT(d_min[0], 0.0);  // without the rows the hands go into each other
+  EXPECT_GE(d_min[1], 0.02);
+  EXPECT_GT(relaxed[1], 100);  // the band gave way, cycle after cycle
+  EXPECT_EQ(held[1], 0);
+  EXPECT_LT(last_margin[1], -0.01);  // and stays violated: the rows win
+  EXPECT_GT(last_margin[0], last_margin[1]);
 }
 
 }  // namespace

@@ -3,11 +3,12 @@
 // closer than the influence distance d_i, the second-order damper (5)-(6) on its distance d_ij,
 // one-sided, keeping d_ij ≥ d_s, with the discrete-time look-ahead of the band rows:
 //
-//   (∂d_ij/∂q) q̈ ≥ max(ω_n²(d_s' − d) − 2ξω_n ḋ, 2(d_s' − d − ḋΔt)/Δt², invariant-set row) − drift_ij
+//   (∂d_ij/∂q) q̈ ≥ max(ω_n²(d_s' − d) − 2ξω_n ḋ, 2(d_s' − d − ḋΔt)/Δt²) − drift_ij
 //
 // with d_s' = d_s + margin, the margin covering the O(Δt³) error of the look-ahead on the nonlinear
 // d_ij(q) as the band's margin does (so that no sample comes closer than d_s itself)
-// (constraints.hpp's damper_with_lookahead with d_high = ∞). The rows are hard (not relaxable): when
+// (constraints.hpp's damper and position look-ahead with d_high = ∞; not the band's invariant-set
+// row, which one-sided would demand the whole return into the damper's set in one step). The rows are hard (not relaxable): when
 // they conflict with the bimanual band, the least-violation QP relaxes the band. A fixed number of
 // rows (max_pairs), filled with the closest pairs inside d_i, the others written free; the cycle's
 // closest distance and the pairs it could not give a row are in the report.
