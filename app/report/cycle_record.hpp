@@ -36,6 +36,7 @@ struct SelfCollisionFigures {
   int pair_ref = -1, pair_plant = -1;
   int contacts = 0;
   int rows = 0;
+  Vector3d p_a_plant = Vector3d::Zero(), p_b_plant = Vector3d::Zero();  // the plant's closest surface points, base frame
 };
 
 struct CycleRecord {

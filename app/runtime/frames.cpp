@@ -21,6 +21,7 @@ FrameScheduler::FrameScheduler(const RenderSettings& rs, const fs::path& out, si
   ro.height = rs.height;
   ro.camera = sim::CameraView::named(rs.camera);
   ro.font_scale = rs.width < 800 ? mjFONTSCALE_100 : mjFONTSCALE_150;  // the overlay keeps to a corner
+  ro.self_collision_geoms = rs.self_collision;
   renderer_ = std::make_unique<sim::Renderer>(&plant.model(), ro);
   if (rs.frames) pngs_ = std::make_unique<sim::PngSequence>(out / "frames");
   if (rs.video) {
@@ -63,6 +64,19 @@ const sim::Frame& FrameScheduler::draw(const CycleRecord& r) {
                 r.err_ref.tail<3>().cwiseAbs().maxCoeff() * kRad2Deg, tol_now.tail<3>().minCoeff() * kRad2Deg);
   overlay_.text_left = "time\nmode\nrelative position error\nrelative orientation error";
   overlay_.text_right = right;
+  const SelfCollisionFigures& sc = r.self_collision;
+  if (rs_.self_collision && r.has_self_collision && sc.pair_plant >= 0) {
+    // the plant's closest pair: a red marker on each surface, its name and distance
+    for (const Vector3d& p : {sc.p_a_plant, sc.p_b_plant}) {
+      sim::PoseMarker mk(X_WB * p, X_WB.linear(), 0.008);
+      mk.rgba = {0.9f, 0.1f, 0.1f, 1.0f};
+      overlay_.markers.push_back(mk);
+    }
+    std::snprintf(right, sizeof right, "\n%s %.1f mm%s", pair_names_.at(static_cast<std::size_t>(sc.pair_plant)).c_str(),
+                  sc.d_plant * 1e3, sc.contacts > 0 ? " (contact)" : "");
+    overlay_.text_left += "\nclosest pair (plant)";
+    overlay_.text_right += right;
+  }
   return renderer_->render(&plant_.model(), &plant_.mutable_data(), overlay_);
 }
 

@@ -30,6 +30,7 @@ struct RenderSettings {
   int width = 640, height = 480;
   double fps = 30.0;
   bool ghost = false;          // the IK reference posture as a translucent ghost
+  bool self_collision = false; // the self-collision proxies and the plant's closest pair (when monitored)
   std::string ffmpeg = "ffmpeg";
   bool any() const { return video || frames || !stills.empty(); }
 };
@@ -41,6 +42,8 @@ class FrameScheduler {
   FrameScheduler(const RenderSettings& settings, const std::filesystem::path& out, sim::Plant& plant,
                  const sim::JointSet& qp_set, double duration, bool quiet);
 
+  // the names of the self-collision pairs, for the overlay of --self-collision
+  void set_pair_names(std::vector<std::string> names) { pair_names_ = std::move(names); }
   // Draws every frame and still due at r.t (the plant is in the state of r).
   void due(const CycleRecord& r);
   // every still is taken and there is nothing else to render: the run can end
@@ -66,6 +69,7 @@ class FrameScheduler {
   std::unique_ptr<sim::PngSequence> pngs_;
   std::string error_;
   sim::Overlay overlay_;
+  std::vector<std::string> pair_names_;
   std::vector<double> stills_;
   std::size_t next_still_ = 0;
   std::int64_t frames_total_ = 0, next_frame_ = 0, frames_done_ = 0;

@@ -125,6 +125,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
                                         loop.self_collision() != nullptr});
   FrameScheduler frames(opt.render, out, robot.plant, robot.qp_set, s.duration, opt.quiet);
   RunMetrics metrics(metrics_setup(s, robot, loop), s.faults);
+  frames.set_pair_names(metrics.setup().self_collision_pairs);
 
   // ---- the loop
   SignalGuard signals;

@@ -16,6 +16,13 @@ void SelfCollisionMonitor::measure(const Eigen::Ref<const VectorXd>& q_ref, cons
   collision::compute(cm_, model_, data_, cd_);
   out.d_plant = cd_.min_distance();
   out.pair_plant = cd_.closest;
+  if (cd_.closest >= 0) {
+    // the surfaces' closest points: the axes' moved out by the radii along the normal
+    const collision::PairDistance& p = cd_.pairs[cd_.closest];
+    const collision::Pair& pair = cm_.pairs()[cd_.closest];
+    out.p_a_plant = p.x_a + cm_.proxies()[pair.a].radius * p.n;
+    out.p_b_plant = p.x_b - cm_.proxies()[pair.b].radius * p.n;
+  }
   out.contacts = plant.self_contacts();
 }
 

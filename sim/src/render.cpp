@@ -87,6 +87,7 @@ Renderer::Renderer(const mjModel* m, const RenderOptions& options) : model_(m) {
   gl_ = std::make_unique<OsmesaContext>(options.width, options.height);
   if (!gl_->make_current()) throw RuntimeFailure("renderer: OSMesaMakeCurrent failed");
   mjv_defaultOption(&option_);
+  option_.geomgroup[4] = options.self_collision_geoms ? 1 : 0;
   mjv_defaultPerturb(&perturb_);
   mjv_defaultScene(&scene_);
   mjr_defaultContext(&context_);

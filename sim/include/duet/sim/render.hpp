@@ -70,6 +70,7 @@ struct RenderOptions {
   // shadowsize 4096: about half for shadows, a fifth for reflections); turn them off for speed.
   bool shadows = true;      // mjRND_SHADOW
   bool reflections = true;  // mjRND_REFLECTION
+  bool self_collision_geoms = false;  // geom group 4: the self-contact proxies (docs/self_collision.md)
 };
 
 // A pose drawn as a marker: sphere at p_WM, three line axes along the columns of R_WM.
