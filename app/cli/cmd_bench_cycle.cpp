@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include "build_info.hpp"
+#include "collision_spec.hpp"
+#include "duet/ik/self_collision.hpp"
 #include "commands.hpp"
 #include "cycle_workload.hpp"
 #include "paths.hpp"
@@ -26,6 +28,8 @@ struct CycleBenchOptions {
   bool json = false;
   int passes = 3;  // passes over the recorded trajectory
   std::string urdf = "models/duet.urdf", home = "models/home_pose.yaml";
+  bool self_collision = false;  // with the self-collision rows (models/self_collision.yaml, defaults)
+  std::string collision = "models/self_collision.yaml";
 };
 
 double quantile(std::vector<double>& v, double q) {
@@ -46,7 +50,15 @@ void run_cycle_bench(const CycleBenchOptions& o) {
 
   ik::IKSettings settings;
   settings.mode = ik::Mode::Constrained;
-  CycleWorkload work(model, q_home, settings);
+  settings.self_collision.enabled = o.self_collision;
+  std::unique_ptr<collision::CollisionModel> cm;
+  ik::ConstraintBlocks blocks;
+  if (o.self_collision) {
+    cm = std::make_unique<collision::CollisionModel>(
+        collision::CollisionModel::from_urdf(model, read_collision_spec(data_path(o.collision).string())));
+    blocks.push_back(std::make_unique<ik::SelfCollisionBlock>(model, *cm));
+  }
+  CycleWorkload work(model, q_home, settings, 20.0, std::move(blocks));
   RobotData ref_data(model);
   const int fA = model.frame_id("r_ee"), fB = model.frame_id("l_ee");
   Matrix6Xd J(6, model.nv());
@@ -56,7 +68,7 @@ void run_cycle_bench(const CycleBenchOptions& o) {
   cycle_us.reserve(static_cast<size_t>(n * o.passes));
   solve_us.reserve(cycle_us.capacity());
   ref_us.reserve(cycle_us.capacity());
-  int active_cycles = 0, relaxed = 0, held_cycles = 0, max_iterations = 0;
+  int active_cycles = 0, relaxed = 0, held_cycles = 0, max_iterations = 0, sc_rows_max = 0, sc_row_cycles = 0;
   for (int pass = 0; pass < o.passes; ++pass) {
     work.restart();
     for (int k0 = 0; k0 < n; k0 += block) {
@@ -71,6 +83,8 @@ void run_cycle_bench(const CycleBenchOptions& o) {
         relaxed += r.outcome == ik::CycleOutcome::Relaxed;
         held_cycles += r.outcome == ik::CycleOutcome::Held;
         max_iterations = std::max(max_iterations, r.iterations);
+        sc_rows_max = std::max(sc_rows_max, r.self_collision_rows);
+        sc_row_cycles += r.self_collision_rows > 0;
       }
       // the reference block: the model update alone at the state the cycles reached
       const VectorXd q = work.ik().q_ref(), qd = work.ik().qd_ref();
@@ -103,6 +117,9 @@ void run_cycle_bench(const CycleBenchOptions& o) {
                               {"relaxed", relaxed},
                               {"held", held_cycles},
                               {"max_iterations", max_iterations},
+                              {"self_collision", o.self_collision},
+                              {"self_collision_row_cycles", sc_row_cycles},
+                              {"self_collision_max_rows", sc_rows_max},
                               {"goal_median_us", 20.0},
                               {"goal_p99_us", 50.0},
                               {"build_isa", build_isa()}};
@@ -117,6 +134,8 @@ void run_cycle_bench(const CycleBenchOptions& o) {
               ref_med > 0 ? cyc_med / ref_med : 0.0);
   std::printf("  cycles with active rows %d, relaxed %d, held %d, max iterations %d; built for %s\n", active_cycles,
               relaxed, held_cycles, max_iterations, build_isa());
+  if (o.self_collision)
+    std::printf("  self-collision rows: in %d cycles, at most %d at once\n", sc_row_cycles, sc_rows_max);
 }
 
 }  // namespace
@@ -128,6 +147,8 @@ void add_bench_cycle_commands(Commands& c) {
   cmd.add_option("--passes", o->passes, "passes over the recorded trajectory")->capture_default_str()->check(CLI::PositiveNumber);
   cmd.add_option("--urdf", o->urdf)->capture_default_str();
   cmd.add_option("--home", o->home, "home pose (YAML)")->capture_default_str();
+  cmd.add_flag("--self-collision", o->self_collision, "with the self-collision rows (defaults of ik.self_collision)");
+  cmd.add_option("--collision", o->collision, "self-collision model (YAML)")->capture_default_str();
   cmd.callback([o] { run_cycle_bench(*o); });
 }
 

@@ -21,21 +21,24 @@ void add_bench_e1_commands(Commands& c) {
     std::string scenario = "scenarios/e1_tracking_constrained.yaml";
     double duration = 0.0;
     bool json = false;
+    std::vector<std::string> sets;
   };
   auto args = std::make_shared<Args>();
   CLI::App* b = c.bench.add_subcommand("e1", "E1 closed loop (controller, plant, log) against bare MuJoCo stepping");
   b->add_option("--scenario", args->scenario, "Scenario to run")->capture_default_str();
   b->add_option("--duration", args->duration, "Simulated seconds (default: the scenario's)")->check(CLI::PositiveNumber);
   b->add_flag("--json", args->json, "One JSON object of named figures");
+  b->add_option("--set", args->sets, "Override a scenario key: KEY=VALUE (e.g. plant.self_contacts=true)");
   b->callback([args, &c] {
     namespace fs = std::filesystem;
-    std::vector<std::string> sets;
+    std::vector<std::string> sets = args->sets;
     if (args->duration > 0) sets.push_back("duration=" + std::to_string(args->duration));
     const Scenario s = load_scenario(data_path(args->scenario).string(), sets);
 
     // bare MuJoCo: the same scene at home, zero controls, the scenario's duration
     RobotSetup robot = RobotSetup::load(s.urdf, s.mjcf, s.home);
     robot.plant.set_timestep(s.ik.dt / s.substeps);  // the closed loop's physics step
+    robot.plant.set_self_contacts(s.plant_self_contacts);  // and its contact pairs
     const mjModel& m = robot.plant.model();
     mjData* d = &robot.plant.mutable_data();
     mju_zero(d->ctrl, m.nu);
@@ -57,6 +60,7 @@ void add_bench_e1_commands(Commands& c) {
                              {"duration_s", s.duration},
                              {"timestep_s", m.opt.timestep},
                              {"control_dt_s", s.ik.dt},
+                             {"self_contacts", s.plant_self_contacts},
                              {"bare_mujoco_realtime_factor", bare_rtf},
                              {"closed_loop_realtime_factor", loop_rtf},
                              {"ratio", loop_rtf / bare_rtf},

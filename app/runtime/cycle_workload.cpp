@@ -7,8 +7,8 @@
 namespace duet::app {
 
 CycleWorkload::CycleWorkload(const RobotModel& model, const Eigen::Ref<const VectorXd>& q_home,
-                             const ik::IKSettings& settings, double duration)
-    : ik_(model, settings), stabilizer_(model, control::StabilizerGains::uniform(model.nv(), 60.0), settings.tn_knee),
+                             const ik::IKSettings& settings, double duration, ik::ConstraintBlocks blocks)
+    : ik_(model, settings, std::move(blocks)), stabilizer_(model, control::StabilizerGains::uniform(model.nv(), 60.0), settings.tn_knee),
       q_home_(q_home), q_meas_(q_home), qd_meas_(VectorXd::Zero(model.nv())), tau_(VectorXd::Zero(model.nv())) {
   ik_.reset(q_home_);
   const Isometry3d X_c = ik_.X_ref_primary();

@@ -17,8 +17,9 @@ namespace duet::app {
 
 class CycleWorkload {
  public:
+  // `blocks`: constraint blocks beyond the built-in ones (the self-collision rows)
   CycleWorkload(const RobotModel& model, const Eigen::Ref<const VectorXd>& q_home, const ik::IKSettings& settings,
-                double duration = 20.0);
+                double duration = 20.0, ik::ConstraintBlocks blocks = {});
   int size() const { return static_cast<int>(targets_.size()); }
   // restart the trajectory (reference at home)
   void restart();
