@@ -252,13 +252,21 @@ TEST(RunMetrics, WritesEveryFigureAnExpectLineMayNameWithAnObjectAndFaults) {
   MetricsSetup setup = two_joints();
   setup.object_type = "boxes";
   setup.spring_f[2] = -10.0;
+  setup.self_collision_pairs = {"chest/r_hand", "r_forearm/l_forearm"};
+  setup.self_collision_safety_distance = 0.02;
   RunMetrics m(setup, faults);
   CycleRecord r = record_for(2);
   r.has_object = true;
   r.measure = true;
   r.spring_f = setup.spring_f;
-  for (const double f : {8.0, 10.0, 11.0}) {
-    r.object.force = f;
+  r.has_self_collision = true;
+  // three cycles: the reference closest in the second (pair 1), the plant in the third (pair 0, touching)
+  const double d_ref[] = {0.05, 0.015, 0.03}, d_plant[] = {0.04, 0.02, -0.001};
+  const int contacts[] = {0, 0, 2}, rows[] = {1, 3, 2};
+  for (int k = 0; k < 3; ++k) {
+    r.object.force = std::vector<double>{8.0, 10.0, 11.0}[static_cast<std::size_t>(k)];
+    r.t = 0.001 * (k + 1);
+    r.self_collision = {d_ref[k], d_plant[k], k == 1 ? 1 : 0, k == 2 ? 0 : 1, contacts[k], rows[k], {}, {}};
     m.add(r);
   }
   m.finish(1.0, false, &r.object);
@@ -270,6 +278,15 @@ TEST(RunMetrics, WritesEveryFigureAnExpectLineMayNameWithAnObjectAndFaults) {
   EXPECT_DOUBLE_EQ(figure(s, "object.force.relative_error.max_abs"), 0.2);
   EXPECT_EQ(s["faults"]["pushes"].size(), 1u);
   EXPECT_EQ(s["object"]["type"], "boxes");
+  EXPECT_DOUBLE_EQ(figure(s, "self_collision.min_distance.reference"), 0.015);
+  EXPECT_DOUBLE_EQ(figure(s, "self_collision.min_distance.plant"), -0.001);
+  EXPECT_EQ(s["self_collision"]["closest_pair"]["reference"], "r_forearm/l_forearm");
+  EXPECT_EQ(s["self_collision"]["closest_pair"]["plant"], "chest/r_hand");
+  EXPECT_DOUBLE_EQ(figure(s, "self_collision.closest_time.reference"), 0.002);
+  EXPECT_DOUBLE_EQ(figure(s, "self_collision.closest_time.plant"), 0.003);
+  EXPECT_EQ(figure(s, "self_collision.contact_cycles"), 1);
+  EXPECT_EQ(figure(s, "self_collision.reference_samples_below_safety"), 1);
+  EXPECT_EQ(figure(s, "self_collision.max_rows"), 3);
 }
 
 }  // namespace
