@@ -11,3 +11,10 @@ duet_scenario_variant(e2_press_constrained_5N e2_press_constrained.yaml "ik.spri
 duet_scenario_variant(e2_press_constrained_15N e2_press_constrained.yaml "ik.spring.force=[0, 0, -15, 0, 0, 0]")
 duet_scenario_variant(e2_press_task_5N e2_press_task.yaml "ik.spring.force=[0, 0, -5, 0, 0, 0]")
 duet_scenario_variant(e2_press_task_15N e2_press_task.yaml "ik.spring.force=[0, 0, -15, 0, 0, 0]")
+
+# E2 with the self-collision rows and the plant's self-contacts (docs/self_collision.md): the upper
+# arms come within the influence distance of the chest, the rows never bind, the claims hold
+duet_scenario_variant(e2_press_constrained_self_collision e2_press_constrained.yaml
+                      ik.self_collision.enabled=true plant.self_contacts=true)
+duet_scenario_variant(e2_tension_constrained_self_collision e2_tension_constrained.yaml
+                      ik.self_collision.enabled=true plant.self_contacts=true)
