@@ -4,7 +4,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <memory>
+
+#include "collision_spec.hpp"
 #include "cycle_workload.hpp"
+#include "duet/ik/self_collision.hpp"
 #include "paths.hpp"
 #include "robot_setup.hpp"
 
@@ -38,6 +42,48 @@ void BM_CycleConstrained(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CycleConstrained)->MinTime(0.5);
+
+const collision::CollisionModel& bench_collision_model(const RobotModel& model) {
+  static const collision::CollisionModel cm = collision::CollisionModel::from_urdf(
+      model, app::read_collision_spec(app::data_path("models/self_collision.yaml").string()));
+  return cm;
+}
+
+// the same cycle with the self-collision rows (docs/self_collision.md)
+void BM_CycleConstrainedSelfCollision(benchmark::State& state) {
+  VectorXd q_home;
+  const RobotModel& model = bench_model(q_home);
+  ik::IKSettings s;
+  s.self_collision.enabled = true;
+  ik::ConstraintBlocks blocks;
+  blocks.push_back(std::make_unique<ik::SelfCollisionBlock>(model, bench_collision_model(model)));
+  app::CycleWorkload work(model, q_home, s, 20.0, std::move(blocks));
+  int k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(work.cycle(k).iterations);
+    if (++k == work.size()) {
+      k = 0;
+      work.restart();
+    }
+  }
+}
+BENCHMARK(BM_CycleConstrainedSelfCollision)->MinTime(0.5);
+
+// the 82 pair distances alone (FK included) at the home pose
+void BM_SelfCollisionDistances(benchmark::State& state) {
+  VectorXd q_home;
+  const RobotModel& model = bench_model(q_home);
+  const collision::CollisionModel& cm = bench_collision_model(model);
+  RobotData data(model);
+  collision::CollisionData cd(cm, model.nv());
+  const VectorXd qd = VectorXd::Zero(model.nv());
+  for (auto _ : state) {
+    forward_kinematics(model, data, q_home, qd);
+    collision::compute(cm, model, data, cd);
+    benchmark::DoNotOptimize(cd.closest);
+  }
+}
+BENCHMARK(BM_SelfCollisionDistances)->MinTime(0.5);
 
 void BM_CycleReferenceModelUpdate(benchmark::State& state) {
   VectorXd q_home;
