@@ -8,6 +8,12 @@
 
 namespace duet::ik {
 
+double self_collision_bound(double d, double d_dot, double d_low, double omega_n, double xi, bool lookahead, double dt) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double damper = damper_bounds(d, d_dot, d_low, kInf, omega_n, xi).lower;
+  return lookahead ? std::max(damper, lookahead_bounds(d, d_dot, d_low, kInf, dt).lower) : damper;
+}
+
 SelfCollisionBlock::SelfCollisionBlock(const RobotModel& model, const collision::CollisionModel& cm, int max_pairs)
     : cm_(cm),
       max_pairs_(max_pairs),
@@ -55,9 +61,7 @@ void SelfCollisionBlock::compute(const CycleState& state, BlockSlice out, CycleR
     // (5)-(6) on d_ij, one-sided (d_high = ∞), and the position look-ahead: d(t + Δt) ≥ d_s' with q̈
     // held. Not the band's invariant-set row: one-sided, it always "meets" the others and would ask
     // for the whole return into the set in one step (beyond the T-N rows when approaching fast)
-    const double d = cd_.pairs[k].d, d_low = d_s_ + kMargin;
-    double bound = damper_bounds(d, rates.d_dot, d_low, kInf, omega_n_, xi_).lower;
-    if (lookahead_) bound = std::max(bound, lookahead_bounds(d, rates.d_dot, d_low, kInf, dt_).lower);
+    const double bound = self_collision_bound(cd_.pairs[k].d, rates.d_dot, d_s_ + kMargin, omega_n_, xi_, lookahead_, dt_);
     C.row(i) = row_;
     lower[i] = bound - rates.drift;
     upper[i] = kInf;

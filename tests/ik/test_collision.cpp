@@ -12,6 +12,7 @@
 
 #include "duet/collision.hpp"
 #include "duet/ik/constraints.hpp"
+#include "duet/ik/self_collision.hpp"
 #include "ik_test_util.hpp"
 
 namespace duet::collision {
@@ -63,7 +64,7 @@ TEST(Collision, SegmentClosestPointsAreTheMinimum) {
 
 // the distance of x from a proxy's surface, in its link frame (negative inside)
 double capsule_signed_distance(const Capsule& c, const Vector3d& x) {
-  return closest_points(c.p0_F, c.p1_F, x, x).pa.operator-(x).norm() - c.radius;
+  return (closest_points(c.p0_F, c.p1_F, x, x).pa - x).norm() - c.radius;
 }
 
 TEST(Collision, ProxiesEncloseCylindersAndSpheresAndAreInscribedInBoxes) {
@@ -234,20 +235,19 @@ TEST(Collision, DistanceRateAndDriftMatchCentralDifferencesAlongTheVelocity) {
 TEST(Collision, DamperKeepsDoubleIntegratorAboveTheSafetyDistance) {
   // a 1-D double integrator x (a pair's distance) driven towards and through d_s by a PD command
   // with random set points below d_s, its acceleration held over each step (zero-order hold) and
-  // cut from below by the one-sided damper with the look-ahead rows, for 10^5 steps
-  const double d_s = 0.02, omega_n = 20.0, xi = 1.0, dt = 1e-3, inf = std::numeric_limits<double>::infinity();
+  // cut from below by the self-collision rows' bound (the one-sided damper with the position
+  // look-ahead, self_collision_bound), for 10^5 steps
+  const double d_s = 0.02, omega_n = 20.0, xi = 1.0, dt = 1e-3;
   test::Random rnd(1);
   double x = 0.06, xd = -2.0, target = -0.1;  // entering the influence zone at 2 m/s
   double x_min = x;
-  int bound_active = 0, conflicts = 0;
+  int bound_active = 0;
   for (int k = 0; k < 100000; ++k) {
     if (k % 500 == 0) target = rnd.uniform(-0.2, 0.15);
     const double cmd = 400.0 * (target - x) - 40.0 * xd + rnd.uniform(-50.0, 50.0);
-    bool conflict = false;
-    const ik::DamperBounds b = ik::damper_with_lookahead(x, xd, d_s, inf, omega_n, xi, true, dt, conflict);
-    conflicts += conflict;
-    const double xdd = std::max(cmd, b.lower);
-    bound_active += cmd < b.lower;
+    const double lower = ik::self_collision_bound(x, xd, d_s, omega_n, xi, true, dt);
+    const double xdd = std::max(cmd, lower);
+    bound_active += cmd < lower;
     x += xd * dt + 0.5 * xdd * dt * dt;
     xd += xdd * dt;
     x_min = std::min(x_min, x);
@@ -261,15 +261,12 @@ TEST(Collision, DamperKeepsDoubleIntegratorAboveTheSafetyDistance) {
   xd = -2.0;
   double x_min_plain = x;
   for (int k = 0; k < 1000; ++k) {
-    bool conflict = false;
-    const ik::DamperBounds b = ik::damper_with_lookahead(x, xd, d_s, inf, omega_n, xi, false, dt, conflict);
-    const double xdd = b.lower;
+    const double xdd = ik::self_collision_bound(x, xd, d_s, omega_n, xi, false, dt);
     x += xd * dt + 0.5 * xdd * dt * dt;
     xd += xdd * dt;
     x_min_plain = std::min(x_min_plain, x);
   }
   EXPECT_LT(x_min_plain, d_s - 1e-2);
-  (void)conflicts;
 }
 
 }  // namespace

@@ -84,10 +84,9 @@ TEST(SelfCollision, RowsAreTheDampedDistanceJacobiansOfTheClosestPairs) {
     const int k = order[i];
     EXPECT_EQ(block.row_pairs()[i], k);
     const collision::DistanceRates r = collision::jacobian(cm, m, data, cd, k, row);
-    const double d_s = 0.02 + 1e-6;  // d_s and the rows' margin
-    const DamperBounds b{std::max(damper_bounds(cd.pairs[k].d, r.d_dot, d_s, inf, 20.0, 1.0).lower,
-                                  lookahead_bounds(cd.pairs[k].d, r.d_dot, d_s, inf, 1e-3).lower),
-                         inf};
+    // the one-sided damper (5)-(6) and the position look-ahead on d ≥ d_s + the rows' 1 µm margin
+    const double d_s = 0.02 + 1e-6, d = cd.pairs[k].d, w2 = 400.0, c = 40.0;
+    const DamperBounds b{std::max(w2 * (d_s - d) - c * r.d_dot, 2.0 * (d_s - d - r.d_dot * 1e-3) / 1e-6), inf};
     EXPECT_LT((ik.problem().C.row(place.offset + i) - row).norm(), 1e-12);
     EXPECT_NEAR(ik.problem().l[place.offset + i], b.lower - r.drift, 1e-9);
     EXPECT_EQ(ik.problem().u[place.offset + i], inf);

@@ -49,7 +49,7 @@ struct Capsule {
 // Which links carry proxies and which pairs are checked (models/self_collision.yaml).
 struct CollisionSpec {
   std::vector<std::string> links;
-  int min_chain_distance = 2;  // ≥ 2: parent and child are never paired
+  int min_chain_distance = 3;  // ≥ 2: parent and child are never paired
   std::vector<std::pair<std::string, std::string>> exclude;
 };
 

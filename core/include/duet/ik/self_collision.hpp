@@ -20,6 +20,10 @@
 
 namespace duet::ik {
 
+// The rows' bound on d̈ for one pair at (d, ḋ), before the drift: the one-sided damper (5)-(6) on
+// d ≥ d_low, with the position look-ahead d + ḋΔt + ½d̈Δt² ≥ d_low when `lookahead`.
+double self_collision_bound(double d, double d_dot, double d_low, double omega_n, double xi, bool lookahead, double dt);
+
 class SelfCollisionBlock final : public ConstraintBlock {
  public:
   // `cm` and `model` must outlive the block; max_pairs rows.
