@@ -185,8 +185,11 @@ TEST(JointLimitDamper, IkDamperOmegaNReachesTheBoundsOfEquations32And33) {
   ASSERT_GT(qd.cwiseAbs().maxCoeff(), 1e-6);
   ik.step(targets);
   const int n = m.nv();
-  const VectorXd lower = w * w * (m.q_low() - q) - 2 * xi * w * qd;
-  const VectorXd upper = w * w * (m.q_high() - q) - 2 * xi * w * qd;
+  // about the limits moved inward by the scenario's margin (2 mrad)
+  const double margin = s.ik.joint_limit_margin;
+  EXPECT_EQ(margin, 0.002);
+  const VectorXd lower = w * w * (m.q_low().array() + margin - q.array()).matrix() - 2 * xi * w * qd;
+  const VectorXd upper = w * w * (m.q_high().array() - margin - q.array()).matrix() - 2 * xi * w * qd;
   EXPECT_LT((ik.problem().lb.head(n) - lower).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT((ik.problem().ub.head(n) - upper).cwiseAbs().maxCoeff(), 1e-9);
   // the core default (20 rad/s, 1) would give other bounds: the test tells them apart
