@@ -94,6 +94,7 @@ const Figure kFigures[] = {
     {"scenario", When::always, false, [](const RunMetrics& m) { return json(m.setup().scenario); }},
     // the scenario's ik.mode (phases may switch it for a while, e.g. to release)
     {"mode", When::always, false, [](const RunMetrics& m) { return json(m.setup().mode); }},
+    {"method", When::always, false, [](const RunMetrics& m) { return json(m.setup().method); }},
     {"duration_s", When::always, true, [](const RunMetrics& m) { return json(simulated(m)); }},
     {"cycles", When::always, true, [](const RunMetrics& m) { return json(m.totals().cycles); }},
     {"wall_s", When::always, true, [](const RunMetrics& m) { return json(m.totals().wall_s); }},

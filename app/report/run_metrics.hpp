@@ -23,6 +23,7 @@ namespace duet::app {
 
 struct MetricsSetup {
   std::string scenario, mode;  // the summary's names (mode: the scenario's ik.mode)
+  std::string method;          // ik.method (weighted where mode says task)
   double dt = 0.001;
   std::optional<std::string> object_type;  // the scene object, if any
   std::vector<std::string> joint_names;    // QP joints, for the saturation counts

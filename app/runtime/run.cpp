@@ -91,6 +91,7 @@ MetricsSetup metrics_setup(const Scenario& s, const RobotSetup& robot, const Clo
   MetricsSetup m;
   m.scenario = s.name;
   m.mode = std::string(ik::to_string(s.ik.mode));
+  m.method = std::string(ik::method_name(s.ik.mode));
   m.dt = s.ik.dt;
   if (loop.record().has_object) m.object_type = s.object.type;
   m.joint_names = robot.model.joint_names();

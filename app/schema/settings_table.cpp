@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "duet/error.hpp"
@@ -160,6 +161,12 @@ Setting choice(const char* key, E* (*at)(Scenario&), const std::vector<std::pair
   return st;
 }
 
+// `st` read as another name of `target`: never written; the reference names the key it stands for
+Setting alias(Setting st, const char* target) {
+  st.alias_of = target;
+  return st;
+}
+
 // ik.relative_target: `home` (T captured from the home posture) or {position: m, orientation_deg: a
 // rotation vector in degrees}
 Setting relative_target() {
@@ -215,8 +222,14 @@ std::vector<Setting> top_and_model_rows() {
 
 std::vector<Setting> ik_task_rows() {
   return {
-      choice<ik::Mode>("ik.mode", [](Scenario& s) { return &s.ik.mode; }, mode_names(),
-                       "bimanual rows (21)-(22) on (constrained) or off (task)"),
+      choice<ik::Mode>("ik.method", [](Scenario& s) { return &s.ik.mode; }, method_names(),
+                       "the bimanual formulation (docs/comparison.md): the paper's band rows (21)-(22) "
+                       "(constrained), the relative pose only in the objective (weighted), the task-priority "
+                       "hierarchy with the relative Jacobian (nullspace), a velocity-level box on ḋ "
+                       "(velocity_box), a two-level lexicographic QP (hierarchical)"),
+      alias(choice<ik::Mode>("ik.mode", [](Scenario& s) { return &s.ik.mode; }, mode_names(),
+                             "the older name of `ik.method`: constrained, or task (= weighted)"),
+            "ik.method"),
       flag("ik.bimanual", [](Scenario& s) { return &s.ik.bimanual; }, "secondary target = primary ∘ T (27)"),
       relative_target(),
       numbers("ik.tolerance.position", 3, [](Scenario& s) { return s.ik.delta_d.data(); }, 1e-5, 1.0, "m",
@@ -237,6 +250,9 @@ std::vector<Setting> ik_task_rows() {
                 "ik.weights.task", 6, [](Scenario& s) { return s.ik.W1_primary.data(); },
                 [](Scenario& s) { return s.ik.W1_secondary.data(); }),
       numbers("ik.weights.smoothing", 1, [](Scenario& s) { return &s.ik.W2; }, 0.0, 1e6, "", "W2 (30)"),
+      numbers("ik.weights.relative", 6, [](Scenario& s) { return s.ik.W_relative.data(); }, 0.0, 1e6, "",
+              "W_rel: the relative pose's PD task ‖G(X − Y) q̈ + drift − d̈_cmd‖² in the objective (31) of the QP "
+              "methods, d̈_cmd = K (d*_spring − d) − D ḋ; 0 = the paper (docs/comparison.md)"),
       numbers("ik.weights.posture", 1, [](Scenario& s) { return &s.ik.W3; }, 0.0, 1e6, "",
               "weight of the null-space posture task towards home (duet's addition; 0 = the paper)"),
       numbers("ik.posture.kp", 1, [](Scenario& s) { return &s.ik.posture_kp; }, 0.0, 1e6, "1/s²",
@@ -280,6 +296,16 @@ std::vector<Setting> ik_constraint_rows() {
                 "ik.damper.xi", 1, [](Scenario& s) { return &s.ik.xi; }, [](Scenario& s) { return &s.ik.joint_xi; }),
       numbers("ik.joint_limits.qdd_max", 1, [](Scenario& s) { return &s.ik.qdd_max; }, 1e-3, 1e6, "rad/s²",
               "|q̈| cap, intersected with the damper's bounds (docs/controller.md)", 1.0, "off"),
+      numbers("ik.velocity_box.gain", 1, [](Scenario& s) { return &s.ik.velocity_box_gain; }, 1e-3, 1e3, "1/s",
+              "velocity_box: λ of −λ(d − d_low) ≤ ḋ ≤ λ(d_high − d); λ dt <= 1"),
+      numbers("ik.nullspace.damping", 1, [](Scenario& s) { return &s.ik.dls_damping; }, 1e-6, 10.0, "",
+              "nullspace: λ_max of the damped least squares, λ² = λ_max²(1 − (σ_min/ε)²) below ε"),
+      numbers("ik.nullspace.threshold", 1, [](Scenario& s) { return &s.ik.dls_threshold; }, 1e-6, 10.0, "",
+              "nullspace: ε, the smallest singular value below which the inverse is damped"),
+      numbers("ik.hierarchical.tolerance", 1, [](Scenario& s) { return &s.ik.hierarchy_tolerance; }, 0.0, 1.0,
+              "m/s², rad/s²", "hierarchical: level 2 keeps G(X − Y) q̈ within this of level 1's optimum"),
+      numbers("ik.hierarchical.regularization", 1, [](Scenario& s) { return &s.ik.hierarchy_regularization; }, 1e-12,
+              1.0, "", "hierarchical: ε of level 1's ε‖q̈ − q̈_ref,pre‖² (its Hessian positive definite)"),
       numbers("ik.slack_weight", 1, [](Scenario& s) { return &s.ik.slack_weight; }, 1e-6, 1e12, "",
               "ρ: weight of the band's slack in the relaxed QP of an infeasible cycle"),
       numbers("ik.hold_damping", 1, [](Scenario& s) { return &s.ik.hold_damping; }, 0.0, 1e4, "1/s",
@@ -337,6 +363,15 @@ std::string cell(std::string s) {
 
 }  // namespace
 
+const std::vector<std::pair<const char*, ik::Mode>>& method_names() {
+  static const std::vector<std::pair<const char*, ik::Mode>> names{{"constrained", ik::Mode::Constrained},
+                                                                   {"weighted", ik::Mode::Task},
+                                                                   {"nullspace", ik::Mode::Nullspace},
+                                                                   {"velocity_box", ik::Mode::VelocityBox},
+                                                                   {"hierarchical", ik::Mode::Hierarchical}};
+  return names;
+}
+
 const std::vector<std::pair<const char*, ik::Mode>>& mode_names() {
   static const std::vector<std::pair<const char*, ik::Mode>> names{{"task", ik::Mode::Task},
                                                                    {"constrained", ik::Mode::Constrained}};
@@ -363,6 +398,45 @@ const std::vector<Setting>& settings_table() {
   return table;
 }
 
+namespace {
+
+// the map holding `key` if the file (after --set) gives it
+std::optional<YAML::Node> holder(const YamlReader& r, const std::string& key) {
+  const std::size_t dot = key.rfind('.');
+  const std::string parent_path = dot == std::string::npos ? "" : key.substr(0, dot);
+  const std::string leaf = dot == std::string::npos ? key : key.substr(dot + 1);
+  // through const nodes (a non-const [] would add the key); reset() rebinds (an assignment would
+  // write into the node)
+  YAML::Node parent = r.root();
+  for (const std::string& p : parent_path.empty() ? std::vector<std::string>{} : split(parent_path)) {
+    const YAML::Node& cur = parent;
+    const YAML::Node next = cur[p];
+    if (!next.IsDefined()) return std::nullopt;
+    parent.reset(next);
+  }
+  const YAML::Node& map = parent;
+  if (!map[leaf]) return std::nullopt;
+  return parent;
+}
+
+// of an alias and its key, the one to read: a --set of one replaces the file's other; both in the
+// file (or both set) is an error at the alias
+bool skip_for_alias(const YamlReader& r, const Setting& st) {
+  for (const Setting& other : settings_table()) {
+    const bool pair = other.alias_of == st.key || (!st.alias_of.empty() && other.key == st.alias_of);
+    if (!pair || !holder(r, other.key)) continue;
+    if (r.overridden(other.key) && !r.overridden(st.key)) return true;
+    if (r.overridden(st.key) && !r.overridden(other.key)) return false;
+    const Setting& a = st.alias_of.empty() ? other : st;
+    const YAML::Node map = *holder(r, a.key);
+    const std::string leaf = a.key.substr(a.key.rfind('.') + 1);
+    r.fail(map[leaf], a.key, "'" + a.key + "' is another name of '" + a.alias_of + "': give one of them");
+  }
+  return false;
+}
+
+}  // namespace
+
 void read_settings(const YamlReader& r, const std::vector<std::string>& other_sections, Scenario& s) {
   check_section(r, r.root(), "", other_sections);
   std::vector<const Setting*> absent;
@@ -370,19 +444,9 @@ void read_settings(const YamlReader& r, const std::vector<std::string>& other_se
     const std::size_t dot = st.key.rfind('.');
     const std::string parent_path = dot == std::string::npos ? "" : st.key.substr(0, dot);
     const std::string leaf = dot == std::string::npos ? st.key : st.key.substr(dot + 1);
-    // the map holding the key, through const nodes (a non-const [] would add the key); reset()
-    // rebinds (an assignment would write into the node)
-    YAML::Node parent = r.root();
-    bool present = true;
-    for (const std::string& p : parent_path.empty() ? std::vector<std::string>{} : split(parent_path)) {
-      const YAML::Node& cur = parent;
-      const YAML::Node next = cur[p];
-      if (!(present = next.IsDefined())) break;
-      parent.reset(next);
-    }
-    const YAML::Node& map = parent;
-    if (present && map[leaf]) st.read(r, map, parent_path, leaf.c_str(), s);
-    else if (st.follow) absent.push_back(&st);
+    const std::optional<YAML::Node> map = holder(r, st.key);
+    if (map && !skip_for_alias(r, st)) st.read(r, *map, parent_path, leaf.c_str(), s);
+    else if (!map && st.follow) absent.push_back(&st);
   }
   for (const Setting* st : absent) st->follow(s);  // after every key it may follow is read
 }
@@ -390,6 +454,7 @@ void read_settings(const YamlReader& r, const std::vector<std::string>& other_se
 void emit_settings(YAML::Emitter& out, const Scenario& s) {
   std::vector<std::string> open;  // the maps opened here, outermost first
   for (const Setting& st : settings_table()) {
+    if (!st.alias_of.empty()) continue;  // written under the key it stands for
     const std::vector<std::string> parts = split(st.key);
     std::size_t common = 0;
     while (common < open.size() && common + 1 < parts.size() && open[common] == parts[common]) ++common;
@@ -407,7 +472,9 @@ std::string settings_markdown() {
   std::string md = "| key | default | unit | range | meaning |\n|---|---|---|---|---|\n";
   for (const Setting& st : settings_table()) {
     std::string value;
-    if (!st.follows.empty()) {
+    if (!st.alias_of.empty()) {
+      value = "alias of `" + st.alias_of + "`";
+    } else if (!st.follows.empty()) {
       value = "`" + st.follows + "`";
     } else if (st.key == "name") {
       value = "the file's stem";

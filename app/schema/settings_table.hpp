@@ -26,6 +26,9 @@ struct Setting {
   std::string doc;
   // the key whose value this one takes when the file does not give it (empty: the default)
   std::string follows;
+  // the key this one is an alias of (empty: none): read, never written; a file gives one of the two,
+  // a `--set` of one replaces the file's other
+  std::string alias_of;
   // reads the value of `key` (present in `parent`, the map at `parent_path`) into the scenario
   std::function<void(const YamlReader&, const YAML::Node& parent, const std::string& parent_path, const char* key,
                      Scenario&)>
@@ -37,7 +40,9 @@ struct Setting {
 // The rows, in the order of the file, the resolved scenario and the reference.
 const std::vector<Setting>& settings_table();
 
-// The names of ik::Mode and ik::DriftMethod in a scenario file; the one parser of each.
+// The names of ik::Mode (ik.method's, and its alias ik.mode's: task = weighted) and of
+// ik::DriftMethod in a scenario file; the one parser of each.
+const std::vector<std::pair<const char*, ik::Mode>>& method_names();
 const std::vector<std::pair<const char*, ik::Mode>>& mode_names();
 const std::vector<std::pair<const char*, ik::DriftMethod>>& drift_names();
 ik::Mode read_mode(const YamlReader& r, const YAML::Node& parent, const std::string& path, const char* key);

@@ -51,6 +51,8 @@ class YamlReader {
   // Applies `KEY=VALUE` overrides (VALUE read as YAML). A path component that is a number indexes a
   // sequence. Throws InputError naming the override when it is malformed.
   void apply_override(const std::string& assignment);
+  // whether `--set` gave exactly this dotted key
+  bool overridden(const std::string& key) const { return overridden_.count(key) > 0; }
 
   const YAML::Node& root() const { return root_; }
   const std::string& file() const { return file_; }

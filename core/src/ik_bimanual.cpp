@@ -9,7 +9,18 @@
 
 namespace duet::ik {
 
-std::string_view to_string(Mode m) { return m == Mode::Task ? "task" : "constrained"; }
+std::string_view to_string(Mode m) {
+  switch (m) {
+    case Mode::Task: return "task";
+    case Mode::Constrained: return "constrained";
+    case Mode::Nullspace: return "nullspace";
+    case Mode::VelocityBox: return "velocity_box";
+    case Mode::Hierarchical: return "hierarchical";
+  }
+  return "constrained";
+}
+
+std::string_view method_name(Mode m) { return m == Mode::Task ? "weighted" : to_string(m); }
 
 std::string_view to_string(CycleOutcome o) {
   switch (o) {
@@ -53,14 +64,19 @@ BimanualIK::BimanualIK(const RobotModel& model, const IKSettings& settings, Cons
       kin_(model, frame_A_, frame_B_),
       blocks_(with_builtin_blocks(model, settings, frame_A_, frame_B_, std::move(blocks))),
       band_(dynamic_cast<BimanualBand*>(blocks_.front().get())),
-      layout_(blocks_, model.nv()) {
+      layout_(blocks_, model.nv()),
+      nullspace_(model.nv()) {
   validate(settings_);
   if (band_ == nullptr) throw std::logic_error("builtin_blocks(): the bimanual band must be the first block");
+  for (size_t i = 0; i < blocks_.size(); ++i)
+    if (blocks_[i]->name() == "torque_speed") tn_block_ = static_cast<int>(i);
   const int m = layout_.rows(), ns = layout_.slack_columns();
   problem_.resize(n_, m);
   relaxed_.resize(n_ + ns, m);
+  level1_.resize(n_, m);
   solver_.resize(n_, m);
   relaxed_solver_.resize(n_ + ns, m);
+  level1_solver_.resize(n_, m);
   spring_ramp_.set_duration(settings_.spring_ramp);
   spring_ramp_.reset(settings_.spring_f);  // the initial state: no ramp
   J_.setZero(12, n_);
@@ -103,6 +119,12 @@ void BimanualIK::validate(const IKSettings& s) const {
   require(s.slack_weight > 0.0, "slack_weight", "must be > 0");
   require(s.hold_damping >= 0.0, "hold_damping", "must be >= 0");
   require(s.qdd_max > 0.0, "qdd_max", "must be > 0");
+  require((s.W_relative.array() >= 0.0).all(), "W_relative", "must be >= 0");
+  require(s.velocity_box_gain > 0.0 && s.velocity_box_gain * s.dt <= 1.0, "velocity_box_gain",
+          "must be > 0 with gain dt <= 1");
+  require(s.dls_damping > 0.0 && s.dls_threshold > 0.0, "dls_damping/dls_threshold", "must be > 0");
+  require(s.hierarchy_tolerance >= 0.0 && s.hierarchy_regularization > 0.0, "hierarchy",
+          "tolerance must be >= 0 and regularization > 0");
   require(s.tn_knee >= 0.0 && s.tn_knee < 1.0, "tn_knee", "must be in [0, 1)");
   require(s.tn_headroom >= 0.0 && s.tn_headroom < 1.0, "tn_headroom", "must be in [0, 1)");
   require(s.frame_primary == settings_.frame_primary && s.frame_secondary == settings_.frame_secondary, "frames",
@@ -116,6 +138,9 @@ void BimanualIK::apply_settings() {
   kin_.exact_orientation_map = s.exact_orientation_map;
   solver_.settings = s.qp;
   relaxed_solver_.settings = s.qp;
+  level1_solver_.settings = s.qp;
+  nullspace_.damping = s.dls_damping;
+  nullspace_.threshold = s.dls_threshold;
   relaxed_.H.setZero();
   const int ns = layout_.slack_columns();
   relaxed_.H.block(n_, n_, ns, ns).diagonal().setConstant(s.slack_weight);
@@ -217,6 +242,7 @@ void BimanualIK::reset(const Eigen::Ref<const VectorXd>& q0) {
   set_band_spring();
   solver_.reset();
   relaxed_solver_.reset();
+  level1_solver_.reset();
   update_relative_pose();
   if (!settings_.relative_target) {
     T_AB_ = X_ref_A_.inverse() * X_ref_B_;
@@ -283,6 +309,7 @@ void BimanualIK::build_objective(const HandTargets& desired) {
   qdd_posture_ = s.posture_kp * (q_home_ - q_ref_) - s.posture_kd * qd_ref_;
   problem_.g = -s.W2 * qdd_ref_ - s.W3 * qdd_posture_;
   problem_.g.noalias() -= WJ_.transpose() * rhs_;
+  add_relative_objective();
 }
 
 void BimanualIK::build_constraints(CycleReport& r) {
@@ -314,6 +341,7 @@ CycleReport& BimanualIK::begin_report() {
   r.iterations = 0;
   r.max_slack = 0.0;
   r.relaxed_status = qp::Status::Invalid;
+  r.level1_status = qp::Status::Invalid;
   return r;
 }
 
@@ -324,38 +352,13 @@ const CycleReport& BimanualIK::step(const HandTargets& desired) {
   build_objective(desired);
   build_constraints(r);
 
-  // solve; on failure the least-violation QP with slack s on the relaxable rows
+  // q̈ by the method (core/src/ik_methods.cpp)
   const auto t_solve = Clock::now();
-  const qp::Result& res = solver_.solve(problem_);
-  r.status = res.status;
-  r.iterations = res.iterations;
   bool have_qdd = false;
-  if (res.status == qp::Status::Optimal && res.x.allFinite()) {
-    qdd_ref_ = res.x;
-    r.outcome = CycleOutcome::Solved;
-    r.active_rows = res.active_rows;
-    r.active_bounds = res.active_bounds;
-    have_qdd = true;
-  } else if (relaxable_active_) {
-    relaxed_.H.topLeftCorner(n_, n_) = problem_.H;
-    relaxed_.g.head(n_) = problem_.g;
-    relaxed_.C.leftCols(n_) = problem_.C;
-    relaxed_.l = problem_.l;
-    relaxed_.u = problem_.u;
-    relaxed_.lb.head(n_) = problem_.lb;
-    relaxed_.ub.head(n_) = problem_.ub;
-    const qp::Result& rel = relaxed_solver_.solve(relaxed_);
-    r.relaxed_status = rel.status;
-    r.iterations += rel.iterations;
-    if (rel.status == qp::Status::Optimal && rel.x.allFinite()) {
-      qdd_ref_ = rel.x.head(n_);
-      r.max_slack = 0.0;  // ‖s‖∞ (a scalar loop: GCC 12 warns on Eigen's AVX-512 max over a dynamic tail)
-      for (Eigen::Index i = n_; i < rel.x.size(); ++i) r.max_slack = std::max(r.max_slack, std::abs(rel.x[i]));
-      r.outcome = CycleOutcome::Relaxed;
-      r.active_rows = rel.active_rows;
-      r.active_bounds = rel.active_bounds;
-      have_qdd = true;
-    }
+  switch (settings_.mode) {
+    case Mode::Nullspace: have_qdd = solve_nullspace(r); break;
+    case Mode::Hierarchical: have_qdd = solve_hierarchical(r); break;
+    default: have_qdd = solve_qp(r); break;
   }
   r.solve_time_us = micros(Clock::now() - t_solve);
   if (!have_qdd) {
@@ -366,6 +369,7 @@ const CycleReport& BimanualIK::step(const HandTargets& desired) {
     r.active_bounds = 0;
     solver_.reset();
     relaxed_solver_.reset();
+    level1_solver_.reset();
   }
 
   integrate();

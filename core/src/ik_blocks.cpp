@@ -21,19 +21,31 @@ void set_damper(Rows& rows, double omega_n, double xi, const IKSettings& s) {
 // ---- bimanual (21)-(25) -------------------------------------------------------------------------
 
 BimanualBand::BimanualBand(const RobotModel& model, int frame_A, int frame_B)
-    : rows_(model.nv()), scratch_(model), kin_scratch_(model, frame_A, frame_B), q_scratch_(VectorXd::Zero(model.nv())) {}
+    : rows_(model.nv()), box_(model.nv()), scratch_(model), kin_scratch_(model, frame_A, frame_B), q_scratch_(VectorXd::Zero(model.nv())) {}
 
 void BimanualBand::configure(const IKSettings& s) {
   set_damper(rows_, s.omega_n, s.xi, s);  // Table II
   rows_.delta_d = s.delta_d;              // the band (3)-(4)
   rows_.spring_k = s.spring_k;            // (23)
   rows_.margin = s.band_margin;
+  box_.lambda = s.velocity_box_gain;
+  box_.dt = s.dt;
   kin_scratch_.exact_orientation_map = s.exact_orientation_map;
 }
 
-bool BimanualBand::active(const CycleState& state) const { return state.settings.mode == Mode::Constrained; }
+bool BimanualBand::active(const CycleState& state) const {
+  return state.settings.mode == Mode::Constrained || state.settings.mode == Mode::VelocityBox;
+}
 
 void BimanualBand::compute(const CycleState& state, BlockSlice out, CycleReport& report) {
+  if (state.settings.mode == Mode::VelocityBox) {
+    // the velocity box about the band (3)-(4), (23)-(25), in place of the damper's rows
+    box_.compute(state.kin, rows_.d_low(), rows_.d_high());
+    out.C().topRows<6>() = box_.A();
+    out.lower().head<6>() = box_.lower();
+    out.upper().head<6>() = box_.upper();
+    return;
+  }
   // (21)-(22): damper on d minus the drift, on the rows G(X − Y)
   rows_.compute(state.kin);
   if (state.settings.drift == DriftMethod::Numerical) {

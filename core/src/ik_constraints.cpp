@@ -112,4 +112,21 @@ void BimanualRows::compute(const RelativePoseKinematics& rel) {
   }
 }
 
+// ---- velocity box -------------------------------------------------------------------------------
+
+VelocityBoxRows::VelocityBoxRows(int nv) {
+  A_.setZero(6, nv);
+  lower_.setZero();
+  upper_.setZero();
+}
+
+void VelocityBoxRows::compute(const RelativePoseKinematics& rel, const Vector6d& d_low, const Vector6d& d_high) {
+  // −λ(d − d_low) ≤ ḋ + d̈Δt ≤ λ(d_high − d),  d̈ = G(X − Y) q̈ + drift
+  const Vector6d& d = rel.d();
+  const Vector6d& d_dot = rel.d_dot();
+  A_ = rel.rows();
+  lower_ = (-lambda * (d - d_low) - d_dot) / dt - rel.drift();
+  upper_ = (lambda * (d_high - d) - d_dot) / dt - rel.drift();
+}
+
 }  // namespace duet::ik

@@ -23,6 +23,15 @@
 //   band), ρ‖s‖² added (least violation); if that fails too, or no relaxable block is active: hold,
 //   q̈ = −hold_damping q̇_ref. The cycle never throws and never emits NaN.
 //
+//   the other methods (Mode; docs/comparison.md) change only how q̈ is found:
+//     task (`weighted`)  rows 0-5 free; + ‖G(X − Y) q̈ − b_rel‖²_Wrel in (31) when W_relative > 0
+//     velocity_box       rows 0-5 the velocity box −λ(d − d_low) ≤ ḋ⁺ ≤ λ(d_high − d) (constraints.hpp)
+//     hierarchical       level 1: min ‖G(X − Y) q̈ − b_rel‖² + ε‖q̈ − q̈_ref,pre‖² under the other blocks;
+//                        level 2: (31) with rows 0-5 G(X − Y) q̈ = G(X − Y) q̈₁* ± tolerance (relaxable)
+//     nullspace          no QP: the task-priority closed form and saturation (nullspace.hpp) on the
+//                        blocks' T-N rows and joint-limit bounds
+//   b_rel = d̈_cmd − drift, d̈_cmd = K ⊙ (d*_spring − d) − D ⊙ ḋ (relative_task_target)
+//
 //   integrate: q̇_ref += q̈Δt;  q_ref += q̇_ref,old Δt + ½q̈Δt²
 //
 // The cycle allocates nothing once constructed (test CycleDoesNotAllocate).
@@ -35,6 +44,7 @@
 
 #include "duet/ik/blocks.hpp"
 #include "duet/ik/constraint_block.hpp"
+#include "duet/ik/nullspace.hpp"
 #include "duet/ik/relative_pose.hpp"
 #include "duet/ik/spring_ramp.hpp"
 #include "duet/qp.hpp"
@@ -45,15 +55,22 @@ namespace duet::ik {
 
 inline constexpr double kDeg2 = 2.0 * std::numbers::pi / 180.0;  // Table II: Δd_o = 2°
 
+// The bimanual formulation (`ik.method`; docs/comparison.md). Every one is at the acceleration
+// level and feeds the same integrator, stabilizer and plant.
 enum class Mode {
-  Task,         // no bimanual rows: the objective alone keeps the relative pose
-  Constrained,  // bimanual rows (21)-(22)
+  Task,          // `weighted`: no relative-pose rows; the objective alone keeps the relative pose
+  Constrained,   // the paper's band rows (21)-(22), damper and look-ahead
+  Nullspace,     // classical task priority: relative pose first, primary hand in its null space,
+                 // damped least squares; limits by saturation (nullspace.hpp), no QP
+  VelocityBox,   // the relative pose as a velocity box −λ(d − d_low) ≤ ḋ ≤ λ(d_high − d) on rows 0-5
+  Hierarchical,  // two-level lexicographic QP: relative-pose equality task, then the objective (31)
 };
 enum class DriftMethod {
   Analytic,   // (Ẋ − Ẏ)q̇ from the hands' classical biases
   Numerical,  // central difference along q̇ (the paper's way), two more kinematics passes
 };
-std::string_view to_string(Mode m);
+std::string_view to_string(Mode m);  // task, constrained, nullspace, velocity_box, hierarchical
+std::string_view method_name(Mode m);  // as to_string, with `weighted` for Mode::Task
 
 struct IKSettings {
   double dt = 1e-3;  // s
@@ -70,6 +87,9 @@ struct IKSettings {
   double W2 = 1e-4;
   // null-space posture (duet's addition, 0 = the paper literally): q̈_posture = Kp(q_home − q) − Kd q̇
   double W3 = 1e-4, posture_kp = 25.0, posture_kd = 10.0;
+  // the relative pose as a weighted task in the objective of the QP methods (0 = the paper):
+  // ‖rows q̈ + drift − d̈_cmd‖²_Wrel, d̈_cmd = K ⊙ (d*_spring − d) − D ⊙ ḋ (relative_task_target)
+  Vector6d W_relative = Vector6d::Zero();
 
   // bimanual constraint (3)-(6), (21)-(25); Table II
   double omega_n = 20.0, xi = 1.0;
@@ -87,6 +107,14 @@ struct IKSettings {
   DriftMethod drift = DriftMethod::Analytic;
   bool lookahead = true;              // discrete-time rows (docs/controller.md)
   Vector6d band_margin = Vector6d::Constant(1e-5);  // [NUMERIC] m, rad: 20x the observed O(Δt³) error
+
+  // velocity_box: λ (1/s) of −λ(d − d_low) ≤ ḋ ≤ λ(d_high − d), λΔt ≤ 1
+  double velocity_box_gain = 20.0;
+  // nullspace: damped least squares, λ² = λ_max²(1 − (σ_min/ε)²) when σ_min < ε, else 0
+  double dls_damping = 0.05, dls_threshold = 0.05;  // λ_max, ε [NUMERIC]
+  // hierarchical: level 2 keeps rows q̈ within ± this of level 1's optimum (m/s², rad/s²) [NUMERIC]
+  double hierarchy_tolerance = 1e-6;
+  double hierarchy_regularization = 1e-6;  // level 1: + this ‖q̈ − q̈_ref,pre‖² (H positive definite)
 
   // joint limits (32)-(33)
   double joint_omega_n = 20.0, joint_xi = 1.0;
@@ -129,6 +157,7 @@ struct CycleReport {
   int active_rows = 0;     // of the QP that gave q̈
   int active_bounds = 0;
   double max_slack = 0.0;  // ‖s‖∞ of the slack QP
+  qp::Status level1_status = qp::Status::Invalid;  // hierarchical: of its level-1 QP
   int lookahead_conflicts = 0;
   double solve_time_us = 0.0;  // the QP solve(s), steady_clock
   double cycle_time_us = 0.0;  // the whole step()
@@ -196,9 +225,17 @@ class BimanualIK {
   CycleReport& begin_report();  // report_ with the cycle's start: d, band, margin; counters zeroed
   void build_objective(const HandTargets& desired);
   void build_constraints(CycleReport& r);  // every block into its slice; relaxable_active_
+  // the methods' solves (core/src/ik_methods.cpp); each leaves q̈ in qdd_ref_ and returns whether
+  // it found one
+  Vector6d relative_task() const;   // b_rel of the relative task, at the reference
+  void add_relative_objective();    // W_relative's term into problem_
+  bool solve_qp(CycleReport& r);    // problem_, then the least-violation QP
+  bool solve_hierarchical(CycleReport& r);
+  bool solve_nullspace(CycleReport& r);
   bool finite_qdd() const;
-  // the spring acts in constrained mode (the band about d*_spring) or with bimanual on ((27) via T)
-  bool spring_engaged() const { return settings_.mode == Mode::Constrained || settings_.bimanual; }
+  // the spring acts in every method with a relative-pose task or rows (the band about d*_spring) or
+  // with bimanual on ((27) via T)
+  bool spring_engaged() const { return settings_.mode != Mode::Task || settings_.bimanual; }
   void update_spring(bool was_engaged);  // the ramp of f after a change of settings_
   void set_band_spring();                // the ramp's f, ḟ, f̈ → the band's rows
 
@@ -232,6 +269,11 @@ class BimanualIK {
   // QPs: rows as layout_ places them; the relaxed one has variables [q̈; s], s one per relaxable row
   qp::Problem problem_, relaxed_;
   qp::Solver solver_, relaxed_solver_;
+  // hierarchical's level 1 (the relative task alone, rows 0-5 free) and nullspace's closed form
+  qp::Problem level1_;
+  qp::Solver level1_solver_;
+  NullspaceHierarchy nullspace_;
+  int tn_block_ = -1;  // the T-N block's index in blocks_ (its rows are nullspace's M q̈)
   CycleReport report_;
 };
 

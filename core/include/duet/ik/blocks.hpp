@@ -2,7 +2,8 @@
 // The IK's built-in constraint blocks (constraint_block.hpp), each the QP's face of one of the row
 // builders of constraints.hpp, in the order BimanualIK registers them:
 //
-//   BimanualBand      (21)-(25)  6 rows, `constrained` mode only, relaxable (the least-violation QP)
+//   BimanualBand      (21)-(25)  6 rows, `constrained` and `velocity_box` (its box replaces the
+//                                damper's rows there), relaxable (the least-violation QP)
 //   TorqueSpeedBlock  (34)-(35)  n rows, when IKSettings::torque_speed
 //   JointLimitBlock   (32)-(33)  n simple bounds, always
 
@@ -13,7 +14,8 @@ namespace duet::ik {
 
 // (21)-(25): the d-band damper on G(X − Y) q̈. The IK drives its target (d*, the spring's f and
 // rates) through rows(); with DriftMethod::Numerical the drift of the rows' bounds is replaced by a
-// central difference along q̇ (its own scratch kinematics).
+// central difference along q̇ (its own scratch kinematics). With Mode::VelocityBox the same six rows
+// are the velocity box of VelocityBoxRows about the same band [d_low, d_high] instead.
 class BimanualBand final : public ConstraintBlock {
  public:
   BimanualBand(const RobotModel& model, int frame_A, int frame_B);
@@ -31,6 +33,7 @@ class BimanualBand final : public ConstraintBlock {
 
  private:
   BimanualRows rows_;
+  VelocityBoxRows box_;
   RobotData scratch_;
   RelativePoseKinematics kin_scratch_;
   VectorXd q_scratch_;

@@ -14,6 +14,8 @@
 //   T-N (34)-(35): τ_low(q̇) − h ≤ M q̈ ≤ τ_high(q̇) − h   (h dropped when include_h is false)
 //   bimanual (21)-(22): d_low − … ≤ G(X − Y) q̈ ≤ d_high − …, damper on d minus the drift, with the
 //     virtual spring (23)-(25): d_low/high = d*_spring ∓ Δd, d*_spring = d* + f ⊘ k.
+//   velocity box (`velocity_box`, docs/comparison.md): −λ(d − d_low) ≤ ḋ ≤ λ(d_high − d) on the
+//     velocity one control step ahead, ḋ⁺ = ḋ + d̈Δt, d̈ = G(X − Y) q̈ + drift.
 
 #include <limits>
 
@@ -134,6 +136,28 @@ class BimanualRows {
   Matrix6Xd A_;
   Vector6d lower_, upper_;
   int conflicts_ = 0;
+};
+
+// ---- the velocity box of velocity-level IK (Faverjon & Tournassoud's velocity damper) ----------
+
+// The relative pose as a first-order box, ḋ ∈ [−λ(d − d_low), λ(d_high − d)], imposed on the
+// velocity the reference reaches after one step with q̈ held, ḋ⁺ = ḋ + (G(X − Y) q̈ + drift)Δt:
+//   (−λ(d − d_low) − ḋ)/Δt − drift ≤ G(X − Y) q̈ ≤ (λ(d_high − d) − ḋ)/Δt − drift
+// (a velocity-level QP IK at 1 kHz solves for q̇⁺ under the same box). No damper on ḋ, no look-ahead
+// on d and no margin: the box as such libraries state it.
+class VelocityBoxRows {
+ public:
+  explicit VelocityBoxRows(int nv);
+  double lambda = 20.0;  // 1/s
+  double dt = 1e-3;
+  void compute(const RelativePoseKinematics& rel, const Vector6d& d_low, const Vector6d& d_high);
+  const Matrix6Xd& A() const { return A_; }
+  const Vector6d& lower() const { return lower_; }
+  const Vector6d& upper() const { return upper_; }
+
+ private:
+  Matrix6Xd A_;
+  Vector6d lower_, upper_;
 };
 
 }  // namespace duet::ik
