@@ -26,5 +26,6 @@ void add_qp_commands(Commands& c);            // duet qp solve; duet bench qp
 void add_model_commands(Commands& c);         // duet model check; duet bench rbd
 void add_bench_render_commands(Commands& c);  // duet bench render
 void add_bench_cycle_commands(Commands& c);   // duet bench cycle
+void add_compare_commands(Commands& c);       // duet compare
 
 }  // namespace duet::app
