@@ -302,6 +302,9 @@ std::vector<Setting> ik_constraint_rows() {
               "nullspace: λ_max of the damped least squares, λ² = λ_max²(1 − (σ_min/ε)²) below ε"),
       numbers("ik.nullspace.threshold", 1, [](Scenario& s) { return &s.ik.dls_threshold; }, 1e-6, 10.0, "",
               "nullspace: ε, the smallest singular value below which the inverse is damped"),
+      flag("ik.nullspace.clamping_loop", [](Scenario& s) { return &s.ik.clamping_loop; },
+           "nullspace: joints that leave their limits are clamped and the hierarchy solved again without them "
+           "(Baerlocher & Boulic's clamping loop); false: clamped once, after the hierarchy"),
       numbers("ik.hierarchical.tolerance", 1, [](Scenario& s) { return &s.ik.hierarchy_tolerance; }, 0.0, 1.0,
               "m/s², rad/s²", "hierarchical: level 2 keeps G(X − Y) q̈ within this of level 1's optimum"),
       numbers("ik.hierarchical.regularization", 1, [](Scenario& s) { return &s.ik.hierarchy_regularization; }, 1e-12,

@@ -95,8 +95,12 @@ bool BimanualIK::solve_nullspace(CycleReport& r) {
   // the task-priority closed form (nullspace.hpp): relative pose, then the primary hand (its rows of
   // the objective's right side, ẍ_cmd,A − J̇_A q̇), then the posture task; then the limits the
   // blocks built: T-N rows by saturation, the joint-limit bounds by clamping
-  nullspace_.solve_clamped(kin_.rows(), relative_task(), kin_.J_A(), rhs_.head<6>(), qdd_posture_, problem_.lb,
-                           problem_.ub);
+  if (settings_.clamping_loop) {
+    nullspace_.solve_clamped(kin_.rows(), relative_task(), kin_.J_A(), rhs_.head<6>(), qdd_posture_, problem_.lb,
+                             problem_.ub);
+  } else {
+    nullspace_.solve(kin_.rows(), relative_task(), kin_.J_A(), rhs_.head<6>(), qdd_posture_);
+  }
   if (tn_block_ >= 0) {
     const BlockPlace& tn = layout_.places()[static_cast<size_t>(tn_block_)];
     nullspace_.saturate(problem_.C.middleRows(tn.offset, tn.size), problem_.l.segment(tn.offset, tn.size),

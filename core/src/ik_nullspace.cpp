@@ -41,6 +41,13 @@ double NullspaceHierarchy::dls_inverse(const Eigen::Ref<const Matrix6Xd>& J,
 void NullspaceHierarchy::solve(const Eigen::Ref<const Matrix6Xd>& J1, const Vector6d& b1,
                                const Eigen::Ref<const Matrix6Xd>& J2, const Vector6d& b2,
                                const Eigen::Ref<const VectorXd>& qdd0) {
+  loop_ = false;
+  solve_tasks(J1, b1, J2, b2, qdd0);
+}
+
+void NullspaceHierarchy::solve_tasks(const Eigen::Ref<const Matrix6Xd>& J1, const Vector6d& b1,
+                                     const Eigen::Ref<const Matrix6Xd>& J2, const Vector6d& b2,
+                                     const Eigen::Ref<const VectorXd>& qdd0) {
   // task 1: q̈1 = J1# b1, N1 = I − J1# J1
   lambda1_ = dls_inverse(J1, J1_inv_);
   qdd_.noalias() = J1_inv_ * b1;
@@ -62,6 +69,7 @@ void NullspaceHierarchy::solve_clamped(const Eigen::Ref<const Matrix6Xd>& J1, co
                                        const Eigen::Ref<const VectorXd>& qdd0, const Eigen::Ref<const VectorXd>& lb,
                                        const Eigen::Ref<const VectorXd>& ub) {
   const Eigen::Index n = qdd_.size();
+  loop_ = true;
   std::fill(clamped_.begin(), clamped_.end(), 0);
   fixed_.setZero();
   J1c_ = J1;
@@ -71,7 +79,7 @@ void NullspaceHierarchy::solve_clamped(const Eigen::Ref<const Matrix6Xd>& J1, co
   for (Eigen::Index pass = 0; pass <= n; ++pass) {
     // the hierarchy on the free joints, the clamped ones' q̈ on the right sides
     const Vector6d b1c = b1 - J1 * fixed_, b2c = b2 - J2 * fixed_;
-    solve(J1c_, b1c, J2c_, b2c, qdd0c_);
+    solve_tasks(J1c_, b1c, J2c_, b2c, qdd0c_);
     qdd_ += fixed_;  // the clamped joints' rows of the free solve are 0
     bool added = false;
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -107,6 +115,7 @@ void NullspaceHierarchy::saturate(const Eigen::Ref<const MatrixXd>& A, const Eig
   }
   // joint limits (32)-(33): the damper's bounds, by clamping (after solve_clamped, only where the
   // torque saturation moved a joint out again)
+  if (!loop_) clamped_joints_ = 0;
   for (Eigen::Index i = 0; i < qdd_.size(); ++i) {
     const double c = std::clamp(qdd_[i], lb[i], ub[i]);
     clamped_joints_ += c != qdd_[i];

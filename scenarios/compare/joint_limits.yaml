@@ -1,12 +1,12 @@
-# Joint limits: the primary hand pitches its palm by 75° and draws back towards the shoulder, which
-# drives the right wrist pitch and the right elbow into their limits (r_wrist_pitch ±1.2 rad,
+# Joint limits: the primary hand pitches its palm by 90°, then draws back and up towards the
+# shoulder, which drives a wrist and an elbow into their limits (r_wrist_pitch ±1.2 rad,
 # r_elbow_pitch [0, 2.5] rad; home −0.39 and 1.42) while the left hand follows through T (27).
 # Claim of the proposed method: the reference relative pose never leaves its band, the joint limits
 # hold at the reference.
 name: joint_limits
-description: palm pitched 75 deg and drawn back, wrist pitch and elbow at their limits
+description: palm pitched 90 deg, then drawn back; wrist pitch and elbow at their limits
 seed: 1
-duration: 12
+duration: 16
 control:
   dt: 0.001
   substeps: 1
@@ -21,14 +21,23 @@ ik:
 stabilizer:
   omega: 100
 phases:
-  - name: into_limits
-    duration: 4
-    primary: {type: min_jerk, to: {from: home, offset: [-0.20, 0, 0.15], rotate_deg: [0, 75, 0]}, duration: 4}
-  - name: hold
-    duration: 4
+  - name: pitch                    # the palm pitched 90°: the wrist pitch at its limit
+    duration: 3
+    primary: {type: min_jerk, to: {from: home, rotate_deg: [0, 90, 0]}, duration: 3}
+  - name: hold_pitch
+    duration: 2
     primary: {type: hold, at: phase_start}
-  - name: back
-    primary: {type: min_jerk, to: home, duration: 4}
+  - name: unpitch
+    duration: 3
+    primary: {type: min_jerk, to: home, duration: 3}
+  - name: draw_back                # the hand drawn back and up towards the shoulder: the elbow at its limit
+    duration: 3
+    primary: {type: min_jerk, to: {from: home, offset: [-0.20, 0, 0.15]}, duration: 3}
+  - name: hold_back
+    duration: 2
+    primary: {type: hold, at: phase_start}
+  - name: return
+    primary: {type: min_jerk, to: home, duration: 3}
 expect:   # the proposed method's claim (ik.method: constrained)
   - samples_outside_band.reference == 0
   - relative_error.reference.max_abs <= tolerance

@@ -112,6 +112,7 @@ struct IKSettings {
   double velocity_box_gain = 20.0;
   // nullspace: damped least squares, λ² = λ_max²(1 − (σ_min/ε)²) when σ_min < ε, else 0
   double dls_damping = 0.05, dls_threshold = 0.05;  // λ_max, ε [NUMERIC]
+  bool clamping_loop = true;  // joint limits: the clamping loop (nullspace.hpp); false: clamp once, after
   // hierarchical: level 2 keeps rows q̈ within ± this of level 1's optimum (m/s², rad/s²) [NUMERIC]
   double hierarchy_tolerance = 1e-6;
   double hierarchy_regularization = 1e-6;  // level 1: + this ‖q̈ − q̈_ref,pre‖² (H positive definite)

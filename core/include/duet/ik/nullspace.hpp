@@ -22,7 +22,8 @@
 // joint-limit damper's bounds lb ≤ q̈ ≤ ub (32)-(33) is clamped on those joints, which then leave the
 // hierarchy (their columns of J1, J2 zeroed, their clamped q̈ moved to the right sides, b ← b − J q̈_c)
 // and the hierarchy is solved again on the others, until no free joint leaves its bounds (at most
-// n passes). Then (saturate()) the T-N rows l ≤ M q̈ ≤ u (34)-(35), when present, by saturating
+// n passes; without it, IKSettings::clamping_loop = false, the joints are clamped once after the
+// hierarchy, the naive way). Then (saturate()) the T-N rows l ≤ M q̈ ≤ u (34)-(35), when present, by saturating
 // τ = M q̈ + h to the curve and mapping it back, q̈ ← q̈ + M⁻¹(clamp(Mq̈, l, u) − Mq̈), and a last
 // clamp to lb, ub, so the position limits hold; the torque after it may leave the curve again (the
 // plant's actuators saturate it). Neither limit knows the tasks' priorities: what the saturation
@@ -53,7 +54,7 @@ class NullspaceHierarchy {
   void solve_clamped(const Eigen::Ref<const Matrix6Xd>& J1, const Vector6d& b1, const Eigen::Ref<const Matrix6Xd>& J2,
                      const Vector6d& b2, const Eigen::Ref<const VectorXd>& qdd0, const Eigen::Ref<const VectorXd>& lb,
                      const Eigen::Ref<const VectorXd>& ub);
-  // The limits, in place on qdd(): rows `A` (M, or zero rows when T-N is off) with l ≤ A q̈ ≤ u by
+  // The limits, in place on qdd() (after solve() or solve_clamped()): rows `A` (M, or zero rows when T-N is off) with l ≤ A q̈ ≤ u by
   // saturation, then lb ≤ q̈ ≤ ub by clamping. Returns nothing; saturated_rows() and clamped_joints()
   // count what acted.
   void saturate(const Eigen::Ref<const MatrixXd>& A, const Eigen::Ref<const VectorXd>& l,
@@ -70,6 +71,8 @@ class NullspaceHierarchy {
   int clamped_joints() const { return clamped_joints_; }
 
  private:
+  void solve_tasks(const Eigen::Ref<const Matrix6Xd>& J1, const Vector6d& b1, const Eigen::Ref<const Matrix6Xd>& J2,
+                   const Vector6d& b2, const Eigen::Ref<const VectorXd>& qdd0);
   // J# = Jᵀ(JJᵀ + λ²I)⁻¹ into `inv`; returns λ
   double dls_inverse(const Eigen::Ref<const Matrix6Xd>& J, Eigen::Matrix<double, Eigen::Dynamic, 6>& inv);
 
@@ -85,6 +88,7 @@ class NullspaceHierarchy {
   Eigen::LLT<MatrixXd> llt_;
   double lambda1_ = 0.0, lambda2_ = 0.0;
   int saturated_rows_ = 0, clamped_joints_ = 0;
+  bool loop_ = false;  // the last solve was solve_clamped()
 };
 
 // The relative pose's acceleration task of nullspace, hierarchical and the objective's W_relative:
