@@ -67,8 +67,8 @@ bool BimanualIK::solve_hierarchical(CycleReport& r) {
   const double eps = settings_.hierarchy_regularization;
   level1_.H.noalias() = R.transpose() * R;
   level1_.H.diagonal().array() += eps;
-  level1_.g.noalias() = -(R.transpose() * b);
-  level1_.g.noalias() -= eps * qdd_ref_;
+  level1_.g.noalias() = R.transpose() * b;
+  level1_.g = -level1_.g - eps * qdd_ref_;
   level1_.C = problem_.C;
   level1_.l = problem_.l;
   level1_.u = problem_.u;

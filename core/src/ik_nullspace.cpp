@@ -51,7 +51,8 @@ void NullspaceHierarchy::solve_tasks(const Eigen::Ref<const Matrix6Xd>& J1, cons
   // task 1: q̈1 = J1# b1, N1 = I − J1# J1
   lambda1_ = dls_inverse(J1, J1_inv_);
   qdd_.noalias() = J1_inv_ * b1;
-  N1_.noalias() = -(J1_inv_ * J1);
+  N1_.noalias() = J1_inv_ * J1;
+  N1_ *= -1.0;
   N1_.diagonal().array() += 1.0;
   // task 2 in N1: J̄2 = J2 N1, q̈12 = q̈1 + J̄2# (b2 − J2 q̈1)
   J2bar_.noalias() = J2 * N1_;

@@ -79,6 +79,42 @@ TEST(Cycle, CycleDoesNotAllocate) {
   }
 }
 
+// Every method's cycle (Mode; nullspace with and without its clamping loop) allocates nothing once
+// warmed up, through a reach out of the workspace that binds the joint limits and relaxes the rows.
+TEST(Cycle, EveryMethodsCycleDoesNotAllocate) {
+  const RobotModel& m = duet_model();
+  struct Variant {
+    Mode mode;
+    bool clamping_loop;
+  };
+  for (const Variant v : {Variant{Mode::Task, true}, Variant{Mode::Constrained, true}, Variant{Mode::Nullspace, true},
+                          Variant{Mode::Nullspace, false}, Variant{Mode::VelocityBox, true},
+                          Variant{Mode::Hierarchical, true}}) {
+    IKSettings settings;
+    settings.mode = v.mode;
+    settings.clamping_loop = v.clamping_loop;
+    settings.W_relative = Vector6d::Constant(v.mode == Mode::Task ? 1.0 : 0.0);
+    BimanualIK ik(m, settings);
+    ik.reset(test::home_q());
+    const Isometry3d X_home = ik.X_ref_primary();
+    for (int k = 0; k < 300; ++k) ik.step(circle(X_home, k * 1e-3, 0.6));
+    int active = 0;
+    g_allocations = 0;
+    g_counting = true;
+    Eigen::internal::set_is_malloc_allowed(false);
+    for (int k = 0; k < 500; ++k) {
+      const CycleReport& r = ik.step(circle(X_home, 0.3 + k * 1e-3, 0.6));
+      active += r.active_bounds > 0;
+    }
+    Eigen::internal::set_is_malloc_allowed(true);
+    g_counting = false;
+    EXPECT_GT(active, 0) << to_string(v.mode) << ": the limits never acted, the test proves less";
+    if (DUET_COUNT_MALLOC) {
+      EXPECT_EQ(g_allocations.load(), 0) << to_string(v.mode);
+    }
+  }
+}
+
 // saturated(i) names exactly the joints whose torque was clamped to their T-N limits at the measured
 // q̇ (the summary's stabilizer.saturated_cycles_by_joint counts them)
 TEST(Stabilizer, SaturatedJointsAreThoseClampedToTheirCurve) {

@@ -59,6 +59,7 @@ TEST(SettingsTable, EveryKeyIsInTheResolvedScenarioAndCanBeSetToItsValue) {
   const std::string resolved = s.resolved_yaml();
   const YAML::Node root = YAML::Load(resolved);
   for (const Setting& st : settings_table()) {
+    if (!st.alias_of.empty()) continue;  // an alias is written under the key it stands for
     YAML::Node n;
     n.reset(root);
     std::istringstream parts(st.key);
@@ -153,6 +154,24 @@ TEST(SettingsTable, EnumsAreParsedOnceIncludingAPhasesMode) {
   EXPECT_EQ(s.ik.mode, ik::Mode::Constrained);
   EXPECT_NE(error_of(kBase, {"phases.1.mode=relaxed"}).find("key 'phases.1.mode': 'relaxed' is not one of: task | constrained"),
             std::string::npos);
+}
+
+// ik.method and its alias ik.mode set one member: the file gives one of them, a --set of either
+// replaces the file's, and the resolved scenario writes ik.method alone (task as weighted)
+TEST(SettingsTable, MethodAndItsAliasModeSetTheSameMember) {
+  EXPECT_EQ(load_scenario(kBase).ik.mode, ik::Mode::Constrained);  // the file says mode: constrained
+  EXPECT_EQ(load_scenario(kBase, {"ik.mode=task"}).ik.mode, ik::Mode::Task);
+  for (const auto& [name, mode] : method_names()) {
+    const Scenario s = load_scenario(kBase, {"ik.method=" + std::string(name)});
+    EXPECT_EQ(s.ik.mode, mode) << name;
+    const YAML::Node ik = YAML::Load(s.resolved_yaml())["ik"];
+    EXPECT_EQ(ik["method"].as<std::string>(), name);
+    EXPECT_FALSE(ik["mode"].IsDefined());
+    EXPECT_EQ(ik::method_name(mode), name);
+  }
+  EXPECT_NE(error_of(kBase, {"ik.method=weighted", "ik.mode=task"}).find("'ik.mode' is another name of 'ik.method'"),
+            std::string::npos);
+  EXPECT_NE(error_of(kBase, {"ik.method=task"}).find("'task' is not one of: constrained | weighted"), std::string::npos);
 }
 
 TEST(JointLimitDamper, FollowsIkDamperUnlessGivenItself) {
