@@ -87,6 +87,14 @@ foreach(sig_code IN ITEMS "INT;130" "TERM;143")
   set_tests_properties(cli.interrupt_${sig} PROPERTIES LABELS "slow" TIMEOUT 300)
 endforeach()
 
+# duet compare on the method-comparison set without E1 (its 103 s per method are the docs' run,
+# docs/comparison.md): the three short scenarios with the five methods, twice, same rows but timing
+add_test(NAME cli.compare_short_set_is_deterministic
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/compare.sh $<TARGET_FILE:duet> ${CMAKE_SOURCE_DIR} ${DUET_SCENARIO_RUNS}/compare
+          ${CMAKE_SOURCE_DIR}/scenarios/compare/joint_limits.yaml ${CMAKE_SOURCE_DIR}/scenarios/compare/reach.yaml
+          ${CMAKE_SOURCE_DIR}/scenarios/compare/torque_speed.yaml)
+set_tests_properties(cli.compare_short_set_is_deterministic PROPERTIES TIMEOUT 600)
+
 # determinism: the same scenario and seed give the same log byte for byte; memory stays flat
 add_test(NAME cli.determinism
   COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/determinism.sh $<TARGET_FILE:duet> ${CMAKE_SOURCE_DIR}/scenarios/e1_tracking_constrained.yaml

@@ -1,5 +1,6 @@
 // `duet bench cycle`: the time of one full control cycle (model update, QP build, solve,
-// integration, stabilizer) of the 19-DoF QP in `constrained` mode on a recorded trajectory
+// integration, stabilizer) of the 19-DoF IK with one bimanual method (--method, an ik.method value;
+// default constrained) on a recorded trajectory
 // (app/runtime/cycle_workload.hpp). Goal: median ≤ 20 µs, p99 ≤ 50 µs. A reference measured in the
 // same run, in alternating blocks (the model update alone: FK + crba + nle at the same states),
 // shows how much of the cycle the rigid-body algorithms take and makes machine noise visible.
@@ -17,7 +18,9 @@
 #include "commands.hpp"
 #include "cycle_workload.hpp"
 #include "paths.hpp"
+#include "duet/error.hpp"
 #include "robot_setup.hpp"
+#include "settings_table.hpp"
 
 namespace duet::app {
 namespace {
@@ -26,6 +29,7 @@ struct CycleBenchOptions {
   bool json = false;
   int passes = 3;  // passes over the recorded trajectory
   std::string urdf = "models/duet.urdf", home = "models/home_pose.yaml";
+  std::string method = "constrained";
 };
 
 double quantile(std::vector<double>& v, double q) {
@@ -46,6 +50,13 @@ void run_cycle_bench(const CycleBenchOptions& o) {
 
   ik::IKSettings settings;
   settings.mode = ik::Mode::Constrained;
+  bool known = false;
+  for (const auto& [name, mode] : method_names()) {
+    if (o.method != name) continue;
+    settings.mode = mode;
+    known = true;
+  }
+  if (!known) throw InputError("--method " + o.method, "", "'" + o.method + "' is not an ik.method");
   CycleWorkload work(model, q_home, settings);
   RobotData ref_data(model);
   const int fA = model.frame_id("r_ee"), fB = model.frame_id("l_ee");
@@ -91,7 +102,8 @@ void run_cycle_bench(const CycleBenchOptions& o) {
   const int cycles = static_cast<int>(cycle_us.size());
   if (o.json) {
     const nlohmann::json j = {{"cycles", cycles},
-                              {"mode", "constrained"},
+                              {"mode", std::string(ik::to_string(settings.mode))},
+                              {"method", o.method},
                               {"nv", model.nv()},
                               {"cycle_median_us", cyc_med},
                               {"cycle_p99_us", cyc_p99},
@@ -109,7 +121,8 @@ void run_cycle_bench(const CycleBenchOptions& o) {
     std::printf("%s\n", j.dump(2).c_str());
     return;
   }
-  std::printf("cycle: %d cycles of the 19-DoF QP, constrained mode, Table I sine at 0.05 Hz (recorded)\n", cycles);
+  std::printf("cycle: %d cycles of the 19-DoF IK, method %s, Table I sine at 0.05 Hz (recorded)\n", cycles,
+              o.method.c_str());
   std::printf("  full cycle (IK step + stabilizer)  median %7.2f us   p99 %7.2f us   (goal <= 20 / <= 50)\n", cyc_med,
               cyc_p99);
   std::printf("  QP solve(s)                        median %7.2f us   p99 %7.2f us\n", sol_med, sol_p99);
@@ -123,7 +136,9 @@ void run_cycle_bench(const CycleBenchOptions& o) {
 
 void add_bench_cycle_commands(Commands& c) {
   auto o = std::make_shared<CycleBenchOptions>();
-  CLI::App& cmd = *c.bench.add_subcommand("cycle", "Time one full control cycle (IK + stabilizer), constrained mode");
+  CLI::App& cmd = *c.bench.add_subcommand("cycle", "Time one full control cycle (IK + stabilizer) of one ik.method");
+  cmd.add_option("--method", o->method, "ik.method: constrained, weighted, nullspace, velocity_box, hierarchical")
+      ->capture_default_str();
   cmd.add_flag("--json", o->json, "print one JSON object of named figures");
   cmd.add_option("--passes", o->passes, "passes over the recorded trajectory")->capture_default_str()->check(CLI::PositiveNumber);
   cmd.add_option("--urdf", o->urdf)->capture_default_str();

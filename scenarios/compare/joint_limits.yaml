@@ -42,4 +42,4 @@ expect:   # the proposed method's claim (ik.method: constrained)
   - samples_outside_band.reference == 0
   - relative_error.reference.max_abs <= tolerance
   - qp.held_cycles == 0
-  - joint_limits.max_violation_reference <= 0
+  - joint_limits.max_violation_reference <= 1e-12   # on the limit, up to the integration's rounding
