@@ -7,7 +7,8 @@ COMPARE_DIR/comparison_time.png: per scenario (one row of panels), the worst rel
 over the six axes as a fraction of its tolerance, max_i |err_i| / Δd_i, against time, one line per
 method (from each run's log.csv, every log.every-th cycle); 1 is the band's edge.
 COMPARE_DIR/comparison_bars.png: max |error| / tolerance per method and scenario (the worst axis,
-from comparison.csv), log scale, the band's edge drawn at 1.
+from comparison.csv), log scale, the band's edge drawn at 1. With --level plant the same at the
+MuJoCo plant, as comparison_time_plant.png and comparison_bars_plant.png.
 Uses Debian's python3-matplotlib and python3-numpy (run with /usr/bin/python3).
 """
 import argparse
@@ -65,9 +66,10 @@ def main():
         ax.set_ylabel("max |err| / Δd")
         ax.set_ylim(1e-6, None)
     axs[-1, 0].set_xlabel("t (s)")
-    axs[0, 0].legend(fontsize=7, ncol=len(methods))
+    axs[0, 0].legend(fontsize=7, ncol=len(methods), loc="lower center", bbox_to_anchor=(0.5, 1.12))
     fig.tight_layout()
-    fig.savefig(os.path.join(a.compare_dir, "comparison_time.png"), dpi=110)
+    suffix = "" if a.level == "reference" else "_plant"
+    fig.savefig(os.path.join(a.compare_dir, f"comparison_time{suffix}.png"), dpi=110)
 
     fig, ax = plt.subplots(figsize=(10, 4))
     width = 0.8 / max(1, len(methods))
@@ -84,7 +86,7 @@ def main():
     ax.set_ylabel(f"max |err| / Δd ({a.level}, worst axis)")
     ax.legend(fontsize=8, ncol=len(methods))
     fig.tight_layout()
-    fig.savefig(os.path.join(a.compare_dir, "comparison_bars.png"), dpi=110)
+    fig.savefig(os.path.join(a.compare_dir, f"comparison_bars{suffix}.png"), dpi=110)
 
 
 if __name__ == "__main__":

@@ -62,8 +62,9 @@ TEST(Nullspace, MatchesTheLexicographicSolutionOfANullSpaceBasis) {
     const MatrixXd J2Z = J2 * Z;
     const VectorXd z = J2Z.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(VectorXd(b2 - J2 * q1));
     const VectorXd expected = q1 + Z * z;
-    EXPECT_LT((J1 * h.qdd() - b1).norm(), 1e-8 * (1.0 + b1.norm()));
-    EXPECT_LT((h.qdd() - expected).norm(), 1e-7 * (1.0 + expected.norm())) << "trial " << trial;
+    // observed: ≤ 1e-13 relative
+    EXPECT_LT((J1 * h.qdd() - b1).norm(), 1e-12 * (1.0 + b1.norm()));
+    EXPECT_LT((h.qdd() - expected).norm(), 1e-12 * (1.0 + expected.norm())) << "trial " << trial;
   }
 }
 
@@ -197,7 +198,8 @@ TEST(VelocityBox, RowsBoundTheRelativeVelocityOneStepAhead) {
   const VectorXd q1 = q + box.dt * qd + 0.5 * box.dt * box.dt * qdd, qd1 = qd + box.dt * qdd;
   const Vector6d d_dot_next = k.at(q1, qd1).d_dot();
   const Vector6d expected = box.lambda * (d_high - d);
-  EXPECT_LT((d_dot_next - expected).cwiseAbs().maxCoeff(), 1e-3 * expected.cwiseAbs().maxCoeff());
+  // observed 1.8e-5 relative (the O(Δt²) of the step)
+  EXPECT_LT((d_dot_next - expected).cwiseAbs().maxCoeff(), 2e-4 * expected.cwiseAbs().maxCoeff());
   // and the lower rows the mirror
   EXPECT_LT(((box.lower() + drift) * box.dt + d_dot + box.lambda * (d - d_low)).norm(), 1e-9);
 }
@@ -212,7 +214,9 @@ HandTargets reach_far(const Isometry3d& X_home, double t) {
 }
 
 // Level 2 does not degrade level 1: the relative task's residual ‖R q̈ − b‖² of the IK's q̈ is level 1's
-// optimum, level 1 solved alone here (the same T-N rows and joint-limit bounds, its own solver).
+// optimum, level 1 solved alone here (the same T-N rows and joint-limit bounds, its own solver), up
+// to what the level-2 tolerance allows, (√f1 + √6 tol)². From cycle 700 a spring pulls the relative
+// target 10 m away, so that the limits bind and level 1's optimum is not zero.
 TEST(Hierarchical, LevelTwoKeepsTheLevelOneOptimum) {
   const RobotModel& m = duet_model();
   IKSettings s;
@@ -223,17 +227,20 @@ TEST(Hierarchical, LevelTwoKeepsTheLevelOneOptimum) {
   Kin k;
   k.kin.set_R_star(ik.relative_target().linear());
   qp::Solver level1(m.nv(), ik.layout().rows());
-  int checked = 0;
+  const double tol = s.hierarchy_tolerance;
+  int checked = 0, binding = 0;
   for (int c = 0; c < 1500; ++c) {
+    if (c == 700) ik.set_spring((Vector6d() << 1e4, 0, 0, 0, 0, 0).finished(), Vector6d::Constant(1e3));
     const VectorXd q = ik.q_ref(), qd = ik.qd_ref(), qdd_pre = ik.qdd_ref();
     const CycleReport& r = ik.step(reach_far(X_home, c * 1e-3));
     ASSERT_NE(r.outcome, CycleOutcome::Held);
-    if (c % 100 != 99) continue;
+    if (c % 50 != 49) continue;
     // level 1 alone from the problem the IK solved (its rows 6.. and bounds) at the cycle's state
     const RelativePoseKinematics& kin = k.at(q, qd);
-    Vector6d d_star = Vector6d::Zero();
-    d_star.head<3>() = ik.relative_target().translation();
-    const Vector6d b = relative_task_target(kin.d(), kin.d_dot(), kin.drift(), d_star, s.K, s.D);
+    Vector6d d_star_spring = Vector6d::Zero();
+    d_star_spring.head<3>() = ik.relative_target().translation();
+    d_star_spring += ik.spring_force().cwiseQuotient(ik.settings().spring_k);
+    const Vector6d b = relative_task_target(kin.d(), kin.d_dot(), kin.drift(), d_star_spring, s.K, s.D);
     qp::Problem p1 = ik.problem();
     const Matrix6Xd R = kin.rows();
     p1.H = R.transpose() * R;
@@ -245,11 +252,16 @@ TEST(Hierarchical, LevelTwoKeepsTheLevelOneOptimum) {
     const qp::Result& r1 = level1.solve(p1);
     ASSERT_EQ(r1.status, qp::Status::Optimal);
     const double f1 = (R * r1.x - b).squaredNorm(), f2 = (R * ik.qdd_ref() - b).squaredNorm();
-    EXPECT_LE(f2, f1 + 1e-6 * (1.0 + f1)) << "cycle " << c;
-    EXPECT_LT((R * ik.qdd_ref() - R * r1.x).cwiseAbs().maxCoeff(), 10 * s.hierarchy_tolerance + 1e-6) << "cycle " << c;
+    const double allowed = std::pow(std::sqrt(f1) + std::sqrt(6.0) * tol, 2);
+    EXPECT_LE(f2, allowed * (1.0 + 1e-9)) << "cycle " << c << ": f1 " << f1;
+    // the two solves of level 1 agree to ~3e-13 of ‖b‖ (observed): R q̈ within tol of either
+    const double solver_gap = 1e-11 * (1.0 + b.cwiseAbs().maxCoeff());
+    EXPECT_LE((R * ik.qdd_ref() - R * r1.x).cwiseAbs().maxCoeff(), tol + solver_gap) << "cycle " << c;
+    binding += f1 > 1.0;
     ++checked;
   }
-  EXPECT_EQ(checked, 15);
+  EXPECT_EQ(checked, 30);
+  EXPECT_GT(binding, 5) << "the limits never kept level 1 from its target: the test proves less";
 }
 
 // ik.weights.relative adds RᵀW R to H and −RᵀW b to g, R = G(X − Y), b the relative task (the
