@@ -11,6 +11,15 @@ foreach(file IN LISTS DUET_SCENARIOS)
   set_tests_properties(scenario.${stem} PROPERTIES LABELS "scenario;slow" TIMEOUT 1800)
 endforeach()
 
+# The method-comparison set (scenarios/compare/, docs/comparison.md) with its own method,
+# constrained: the claims that hold. torque_speed's does not (the band is relaxed in 75 cycles,
+# docs/comparison.md) and is not a test; e1 is scenario.e1_tracking_constrained under another name.
+foreach(stem joint_limits reach)
+  add_test(NAME scenario.compare_${stem}_constrained
+           COMMAND duet run ${CMAKE_SOURCE_DIR}/scenarios/compare/${stem}.yaml --quiet --out ${DUET_SCENARIO_RUNS}/compare_${stem})
+  set_tests_properties(scenario.compare_${stem}_constrained PROPERTIES LABELS "scenario" TIMEOUT 600)
+endforeach()
+
 # duet_scenario_variant(NAME FILE SET...): the scenario with overrides, its expect: lines again
 function(duet_scenario_variant name file)
   set(args)
