@@ -4,6 +4,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <string>
+
 #include "cycle_workload.hpp"
 #include "paths.hpp"
 #include "robot_setup.hpp"
@@ -38,6 +40,30 @@ void BM_CycleConstrained(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CycleConstrained)->MinTime(0.5);
+
+// the same cycle with each bimanual method (ik.method; docs/comparison.md), the argument a Mode
+void BM_CycleMethod(benchmark::State& state) {
+  VectorXd q_home;
+  const RobotModel& model = bench_model(q_home);
+  ik::IKSettings settings;
+  settings.mode = static_cast<ik::Mode>(state.range(0));
+  state.SetLabel(std::string(ik::method_name(settings.mode)));
+  app::CycleWorkload work(model, q_home, settings);
+  int k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(work.cycle(k).iterations);
+    if (++k == work.size()) {
+      k = 0;
+      work.restart();
+    }
+  }
+}
+BENCHMARK(BM_CycleMethod)
+    ->Arg(static_cast<int>(ik::Mode::Task))
+    ->Arg(static_cast<int>(ik::Mode::Nullspace))
+    ->Arg(static_cast<int>(ik::Mode::VelocityBox))
+    ->Arg(static_cast<int>(ik::Mode::Hierarchical))
+    ->MinTime(0.5);
 
 void BM_CycleReferenceModelUpdate(benchmark::State& state) {
   VectorXd q_home;
