@@ -78,7 +78,8 @@ duet_scenario_variant(e1_constrained_weak_shoulder e1_tracking_constrained.yaml 
 # the command line itself
 add_test(NAME cli.no_subcommand_is_bad_usage COMMAND duet)
 set_tests_properties(cli.no_subcommand_is_bad_usage PROPERTIES WILL_FAIL TRUE)
-add_test(NAME cli.validate_shipped_scenarios COMMAND duet validate ${DUET_SCENARIOS})
+file(GLOB DUET_COMPARE_SCENARIOS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenarios/compare/*.yaml)
+add_test(NAME cli.validate_shipped_scenarios COMMAND duet validate ${DUET_SCENARIOS} ${DUET_COMPARE_SCENARIOS})
 
 # install/export: `cmake --install` then a separate project that finds duet with find_package
 add_test(NAME install.find_package

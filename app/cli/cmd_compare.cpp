@@ -219,6 +219,10 @@ void add_compare_commands(Commands& c) {
         std::vector<std::string> sets = args->sets;
         sets.push_back("ik.method=" + m);
         const Scenario s = load_scenario(file, sets);
+        for (const Run& r : runs)
+          if (r.scenario == s.name && r.method == m)
+            throw InputError(file, "name", "'" + s.name + "' is also the name of " + r.scenario_file +
+                                               " (or a method is given twice): each run needs its own folder");
         runs.push_back({file, s.name, m, fs::path(args->out) / "runs" / s.name / m});
       }
     }
