@@ -204,9 +204,46 @@ TEST(VelocityBox, RowsBoundTheRelativeVelocityOneStepAhead) {
   EXPECT_LT(((box.lower() + drift) * box.dt + d_dot + box.lambda * (d - d_low)).norm(), 1e-9);
 }
 
+HandTargets reach_far(const Isometry3d& X_home, double t);
+
+// In the IK, velocity_box's rows are rows 0-5 of the QP (the band's place), equal to VelocityBoxRows
+// built here from the cycle's state and the band, and the solved q̈ obeys them.
+TEST(VelocityBox, TheIKSolvesWithTheBoxInTheBandsRows) {
+  const RobotModel& m = duet_model();
+  IKSettings s;
+  s.mode = Mode::VelocityBox;
+  BimanualIK ik(m, s);
+  ik.reset(test::home_q());
+  const Isometry3d X_home = ik.X_ref_primary();
+  Kin k;
+  k.kin.set_R_star(ik.relative_target().linear());
+  VelocityBoxRows box(m.nv());
+  box.lambda = s.velocity_box_gain;
+  box.dt = s.dt;
+  int binding = 0;
+  for (int c = 0; c < 1200; ++c) {
+    const VectorXd q = ik.q_ref(), qd = ik.qd_ref();
+    const Vector6d d_low = ik.d_low(), d_high = ik.d_high();
+    const CycleReport& r = ik.step(reach_far(X_home, c * 1e-3));
+    if (c % 100 != 99 || r.outcome != CycleOutcome::Solved) continue;
+    box.compute(k.at(q, qd), d_low, d_high);
+    const qp::Problem& p = ik.problem();
+    const int row = ik.layout().places().front().offset;
+    EXPECT_LT((p.C.middleRows(row, 6) - box.A()).norm(), 1e-12 * (1.0 + box.A().norm())) << "cycle " << c;
+    EXPECT_LT((p.l.segment(row, 6) - box.lower()).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + box.lower().norm()));
+    EXPECT_LT((p.u.segment(row, 6) - box.upper()).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + box.upper().norm()));
+    const Vector6d y = box.A() * ik.qdd_ref();
+    const double slack = 1e-6 * (1.0 + box.upper().cwiseAbs().maxCoeff());
+    EXPECT_TRUE((y.array() >= box.lower().array() - slack).all() && (y.array() <= box.upper().array() + slack).all())
+        << "cycle " << c;
+    binding += ((y - box.upper()).cwiseAbs().minCoeff() < slack) || ((y - box.lower()).cwiseAbs().minCoeff() < slack);
+  }
+  EXPECT_GT(binding, 0) << "the box never bound: the test proves less";
+}
+
 // ---- hierarchical and weighted ---------------------------------------------------------------------
 
-HandTargets reach_far(const Isometry3d& X_home, double t) {
+HandTargets reach_far(const Isometry3d& X_home, double t) {  // out of the workspace within 1 s
   HandTargets h;
   h.X_des_primary = X_home;
   h.X_des_primary.translation() += Vector3d(0.5 * std::min(1.0, t), -0.2 * std::min(1.0, t), 0.1);
