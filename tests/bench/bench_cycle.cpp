@@ -26,28 +26,10 @@ const RobotModel& bench_model(VectorXd& q_home) {
   return model;
 }
 
-void BM_CycleConstrained(benchmark::State& state) {
+// the recorded cycles, over and over
+void run_cycles(benchmark::State& state, const ik::IKSettings& settings) {
   VectorXd q_home;
   const RobotModel& model = bench_model(q_home);
-  app::CycleWorkload work(model, q_home, ik::IKSettings{});
-  int k = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(work.cycle(k).iterations);
-    if (++k == work.size()) {
-      k = 0;
-      work.restart();
-    }
-  }
-}
-BENCHMARK(BM_CycleConstrained)->MinTime(0.5);
-
-// the same cycle with each bimanual method (ik.method; docs/comparison.md), the argument a Mode
-void BM_CycleMethod(benchmark::State& state) {
-  VectorXd q_home;
-  const RobotModel& model = bench_model(q_home);
-  ik::IKSettings settings;
-  settings.mode = static_cast<ik::Mode>(state.range(0));
-  state.SetLabel(std::string(ik::method_name(settings.mode)));
   app::CycleWorkload work(model, q_home, settings);
   int k = 0;
   for (auto _ : state) {
@@ -57,6 +39,17 @@ void BM_CycleMethod(benchmark::State& state) {
       work.restart();
     }
   }
+}
+
+void BM_CycleConstrained(benchmark::State& state) { run_cycles(state, ik::IKSettings{}); }
+BENCHMARK(BM_CycleConstrained)->MinTime(0.5);
+
+// the same cycle with each bimanual method (ik.method; docs/comparison.md), the argument a Mode
+void BM_CycleMethod(benchmark::State& state) {
+  ik::IKSettings settings;
+  settings.mode = static_cast<ik::Mode>(state.range(0));
+  state.SetLabel(std::string(ik::method_name(settings.mode)));
+  run_cycles(state, settings);
 }
 BENCHMARK(BM_CycleMethod)
     ->Arg(static_cast<int>(ik::Mode::Task))
