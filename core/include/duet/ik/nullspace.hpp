@@ -5,7 +5,9 @@
 //
 //   task 1, the relative pose:   J1 = G(X − Y) (6×n, relative_pose.hpp),  b1 = d̈_cmd − drift
 //   task 2, the primary hand:    J2 = J_A (6×n),                          b2 = ẍ_cmd,A − J̇_A q̇  (26)/(29)
-//   posture, in what is left:    q̈0 = K_p(q_home − q) − K_d q̇ (the QP methods' posture task)
+//   posture, in what is left:    q̈0 = K_p(q_home − q) − K_d q̇ (the QP methods' posture task and
+//                                gains, whatever its weight W3: a hierarchy without it lets the
+//                                7 remaining joint directions drift)
 //
 //   q̈1 = J1# b1                                     the relative task
 //   N1 = I − J1# J1                                  its null-space projector
