@@ -1,7 +1,8 @@
 // The bimanual methods other than the paper's (bimanual_ik.hpp, nullspace.hpp, docs/comparison.md),
 // each against an independent computation: the task-priority closed form against a null-space
 // basis from an SVD, its projectors' algebra, its damping against the singular values; the velocity
-// box against the kinematics one step later; hierarchical's level 2 against level 1 solved alone.
+// box against the kinematics one step later and in the IK's rows 0-5; hierarchical's level 2 against
+// level 1 solved alone.
 #define EIGEN_RUNTIME_NO_MALLOC  // every TU of test_ik agrees on Eigen's allocation check
 #include <gtest/gtest.h>
 
