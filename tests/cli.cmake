@@ -11,6 +11,15 @@ foreach(file IN LISTS DUET_SCENARIOS)
   set_tests_properties(scenario.${stem} PROPERTIES LABELS "scenario;slow" TIMEOUT 1800)
 endforeach()
 
+# The method-comparison set (scenarios/compare/, docs/comparison.md) with its own method,
+# constrained: the claims that hold. torque_speed's does not (the band is relaxed in 75 cycles,
+# docs/comparison.md) and is not a test; e1 is scenario.e1_tracking_constrained under another name.
+foreach(stem joint_limits reach)
+  add_test(NAME scenario.compare_${stem}_constrained
+           COMMAND duet run ${CMAKE_SOURCE_DIR}/scenarios/compare/${stem}.yaml --quiet --out ${DUET_SCENARIO_RUNS}/compare_${stem})
+  set_tests_properties(scenario.compare_${stem}_constrained PROPERTIES LABELS "scenario" TIMEOUT 600)
+endforeach()
+
 # duet_scenario_variant(NAME FILE SET...): the scenario with overrides, its expect: lines again
 function(duet_scenario_variant name file)
   set(args)
@@ -104,7 +113,8 @@ duet_scenario_variant(e1_constrained_weak_shoulder e1_tracking_constrained.yaml
 # the command line itself
 add_test(NAME cli.no_subcommand_is_bad_usage COMMAND duet)
 set_tests_properties(cli.no_subcommand_is_bad_usage PROPERTIES WILL_FAIL TRUE)
-add_test(NAME cli.validate_shipped_scenarios COMMAND duet validate ${DUET_SCENARIOS})
+file(GLOB DUET_COMPARE_SCENARIOS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenarios/compare/*.yaml)
+add_test(NAME cli.validate_shipped_scenarios COMMAND duet validate ${DUET_SCENARIOS} ${DUET_COMPARE_SCENARIOS})
 
 # install/export: `cmake --install` then a separate project that finds duet with find_package
 add_test(NAME install.find_package
@@ -121,6 +131,14 @@ foreach(sig_code IN ITEMS "INT;130" "TERM;143")
             ${DUET_SCENARIO_RUNS}/interrupt_${sig} ${sig} ${code})
   set_tests_properties(cli.interrupt_${sig} PROPERTIES LABELS "slow" TIMEOUT 300)
 endforeach()
+
+# duet compare on the method-comparison set without E1 (its 103 s per method are the docs' run,
+# docs/comparison.md): the three short scenarios with the five methods, twice, same rows but timing
+add_test(NAME cli.compare_short_set_is_deterministic
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/compare.sh $<TARGET_FILE:duet> ${CMAKE_SOURCE_DIR} ${DUET_SCENARIO_RUNS}/compare
+          ${CMAKE_SOURCE_DIR}/scenarios/compare/joint_limits.yaml ${CMAKE_SOURCE_DIR}/scenarios/compare/reach.yaml
+          ${CMAKE_SOURCE_DIR}/scenarios/compare/torque_speed.yaml)
+set_tests_properties(cli.compare_short_set_is_deterministic PROPERTIES TIMEOUT 600)
 
 # determinism: the same scenario and seed give the same log byte for byte; memory stays flat
 add_test(NAME cli.determinism

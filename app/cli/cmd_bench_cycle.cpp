@@ -1,5 +1,6 @@
 // `duet bench cycle`: the time of one full control cycle (model update, QP build, solve,
-// integration, stabilizer) of the 19-DoF QP in `constrained` mode on a recorded trajectory
+// integration, stabilizer) of the 19-DoF IK with one bimanual method (--method, an ik.method value;
+// default constrained) on a recorded trajectory
 // (app/runtime/cycle_workload.hpp). Goal: median ≤ 20 µs, p99 ≤ 50 µs. A reference measured in the
 // same run, in alternating blocks (the model update alone: FK + crba + nle at the same states),
 // shows how much of the cycle the rigid-body algorithms take and makes machine noise visible.
@@ -19,7 +20,9 @@
 #include "commands.hpp"
 #include "cycle_workload.hpp"
 #include "paths.hpp"
+#include "duet/error.hpp"
 #include "robot_setup.hpp"
+#include "settings_table.hpp"
 
 namespace duet::app {
 namespace {
@@ -30,6 +33,7 @@ struct CycleBenchOptions {
   std::string urdf = "models/duet.urdf", home = "models/home_pose.yaml";
   bool self_collision = false;  // with the self-collision rows (models/self_collision.yaml, defaults)
   std::string collision = "models/self_collision.yaml";
+  std::string method = "constrained";
 };
 
 double quantile(std::vector<double>& v, double q) {
@@ -37,6 +41,21 @@ double quantile(std::vector<double>& v, double q) {
   const auto k = static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
   std::nth_element(v.begin(), v.begin() + k, v.end());
   return v[static_cast<size_t>(k)];
+}
+
+// core's IK defaults with --method and --self-collision
+ik::IKSettings bench_settings(const CycleBenchOptions& o) {
+  ik::IKSettings settings;
+  settings.mode = ik::Mode::Constrained;
+  bool known = false;
+  for (const auto& [name, mode] : method_names()) {
+    if (o.method != name) continue;
+    settings.mode = mode;
+    known = true;
+  }
+  if (!known) throw InputError("--method " + o.method, "", "'" + o.method + "' is not an ik.method");
+  settings.self_collision.enabled = o.self_collision;
+  return settings;
 }
 
 void run_cycle_bench(const CycleBenchOptions& o) {
@@ -48,9 +67,7 @@ void run_cycle_bench(const CycleBenchOptions& o) {
   VectorXd q_home(model.nv());
   for (int i = 0; i < model.nv(); ++i) q_home[i] = home.at(qp_joint_names()[static_cast<size_t>(i)]);
 
-  ik::IKSettings settings;
-  settings.mode = ik::Mode::Constrained;
-  settings.self_collision.enabled = o.self_collision;
+  const ik::IKSettings settings = bench_settings(o);
   std::unique_ptr<collision::CollisionModel> cm;
   ik::ConstraintBlocks blocks;
   if (o.self_collision) {
@@ -105,7 +122,8 @@ void run_cycle_bench(const CycleBenchOptions& o) {
   const int cycles = static_cast<int>(cycle_us.size());
   if (o.json) {
     const nlohmann::json j = {{"cycles", cycles},
-                              {"mode", "constrained"},
+                              {"mode", std::string(ik::to_string(settings.mode))},
+                              {"method", o.method},
                               {"nv", model.nv()},
                               {"cycle_median_us", cyc_med},
                               {"cycle_p99_us", cyc_p99},
@@ -126,7 +144,8 @@ void run_cycle_bench(const CycleBenchOptions& o) {
     std::printf("%s\n", j.dump(2).c_str());
     return;
   }
-  std::printf("cycle: %d cycles of the 19-DoF QP, constrained mode, Table I sine at 0.05 Hz (recorded)\n", cycles);
+  std::printf("cycle: %d cycles of the 19-DoF IK, method %s, Table I sine at 0.05 Hz (recorded)\n", cycles,
+              o.method.c_str());
   std::printf("  full cycle (IK step + stabilizer)  median %7.2f us   p99 %7.2f us   (goal <= 20 / <= 50)\n", cyc_med,
               cyc_p99);
   std::printf("  QP solve(s)                        median %7.2f us   p99 %7.2f us\n", sol_med, sol_p99);
@@ -142,7 +161,9 @@ void run_cycle_bench(const CycleBenchOptions& o) {
 
 void add_bench_cycle_commands(Commands& c) {
   auto o = std::make_shared<CycleBenchOptions>();
-  CLI::App& cmd = *c.bench.add_subcommand("cycle", "Time one full control cycle (IK + stabilizer), constrained mode");
+  CLI::App& cmd = *c.bench.add_subcommand("cycle", "Time one full control cycle (IK + stabilizer) of one ik.method");
+  cmd.add_option("--method", o->method, "ik.method: constrained, weighted, nullspace, velocity_box, hierarchical")
+      ->capture_default_str();
   cmd.add_flag("--json", o->json, "print one JSON object of named figures");
   cmd.add_option("--passes", o->passes, "passes over the recorded trajectory")->capture_default_str()->check(CLI::PositiveNumber);
   cmd.add_option("--urdf", o->urdf)->capture_default_str();

@@ -7,6 +7,8 @@
 #include <memory>
 
 #include "collision_spec.hpp"
+#include <string>
+
 #include "cycle_workload.hpp"
 #include "duet/ik/self_collision.hpp"
 #include "paths.hpp"
@@ -28,10 +30,11 @@ const RobotModel& bench_model(VectorXd& q_home) {
   return model;
 }
 
-void BM_CycleConstrained(benchmark::State& state) {
+// the recorded cycles, over and over
+void run_cycles(benchmark::State& state, const ik::IKSettings& settings) {
   VectorXd q_home;
   const RobotModel& model = bench_model(q_home);
-  app::CycleWorkload work(model, q_home, ik::IKSettings{});
+  app::CycleWorkload work(model, q_home, settings);
   int k = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(work.cycle(k).iterations);
@@ -41,6 +44,8 @@ void BM_CycleConstrained(benchmark::State& state) {
     }
   }
 }
+
+void BM_CycleConstrained(benchmark::State& state) { run_cycles(state, ik::IKSettings{}); }
 BENCHMARK(BM_CycleConstrained)->MinTime(0.5);
 
 const collision::CollisionModel& bench_collision_model(const RobotModel& model) {
@@ -84,6 +89,19 @@ void BM_SelfCollisionDistances(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SelfCollisionDistances)->MinTime(0.5);
+// the same cycle with each bimanual method (ik.method; docs/comparison.md), the argument a Mode
+void BM_CycleMethod(benchmark::State& state) {
+  ik::IKSettings settings;
+  settings.mode = static_cast<ik::Mode>(state.range(0));
+  state.SetLabel(std::string(ik::method_name(settings.mode)));
+  run_cycles(state, settings);
+}
+BENCHMARK(BM_CycleMethod)
+    ->Arg(static_cast<int>(ik::Mode::Task))
+    ->Arg(static_cast<int>(ik::Mode::Nullspace))
+    ->Arg(static_cast<int>(ik::Mode::VelocityBox))
+    ->Arg(static_cast<int>(ik::Mode::Hierarchical))
+    ->MinTime(0.5);
 
 void BM_CycleReferenceModelUpdate(benchmark::State& state) {
   VectorXd q_home;
