@@ -73,6 +73,11 @@ duet_scenario_variant(e1_constrained_noise_latency e1_tracking_constrained.yaml
 duet_scenario_variant(e1_constrained_noise_latency_omega_150 e1_tracking_constrained.yaml
   faults.noise.position=1e-4 faults.latency=1 stabilizer.omega=150)
 duet_scenario_variant(e1_constrained_soft_damper e1_tracking_constrained.yaml ik.damper.omega_n=10 ik.damper.xi=1.5)
+# the sine carries the left forearm 0.15 m into the chest near t = 81 s: with the plant's
+# self-contacts and the self-collision rows the reference stays 2 cm clear, the claims hold, no
+# contact (docs/self_collision.md)
+duet_scenario_variant(e1_constrained_self_collision e1_tracking_constrained.yaml
+  plant.self_contacts=true ik.self_collision.enabled=true "expect.4=self_collision.contact_cycles == 0")
 duet_scenario_variant(e1_task_005hz e1_tracking_task.yaml trajectory.frequency=0.05 duration=23)
 
 # Faults (docs/faults.md). Sensor noise σ = 1e-4 rad, 2 cycles of latency and 1 % lost packets
