@@ -16,20 +16,22 @@ class LogHistogram {
   void add(double x) {
     ++count_;
     max_ = std::max(max_, x);
+    min_ = std::min(min_, x);
     sum_ += x;
     bins_[bin(x)]++;
   }
   std::uint64_t count() const { return count_; }
   double max() const { return count_ ? max_ : 0.0; }
   double mean() const { return count_ ? sum_ / static_cast<double>(count_) : 0.0; }
-  // the q-quantile (0 ≤ q ≤ 1): the geometric centre of the bin holding it
+  // the q-quantile (0 ≤ q ≤ 1): the geometric centre of the bin holding it, within the samples'
+  // own [min, max] (a bin's centre can lie outside them when they all fall in one or two bins)
   double quantile(double q) const {
     if (!count_) return 0.0;
     const auto target = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(count_)));
     std::uint64_t seen = 0;
     for (int i = 0; i < kBins; ++i) {
       seen += bins_[static_cast<std::size_t>(i)];
-      if (seen >= std::max<std::uint64_t>(target, 1)) return std::min(max_, kMin * std::pow(kRatio, i + 0.5));
+      if (seen >= std::max<std::uint64_t>(target, 1)) return std::clamp(kMin * std::pow(kRatio, i + 0.5), min_, max_);
     }
     return max_;
   }
@@ -44,7 +46,7 @@ class LogHistogram {
   }
   std::array<std::uint64_t, kBins> bins_{};
   std::uint64_t count_ = 0;
-  double max_ = 0.0, sum_ = 0.0;
+  double max_ = 0.0, sum_ = 0.0, min_ = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace duet::app

@@ -9,6 +9,7 @@
 
 #include "expect.hpp"
 #include "run_metrics.hpp"
+#include "stats.hpp"
 
 namespace duet::app {
 namespace {
@@ -36,6 +37,23 @@ CycleRecord record(int k) {
   r.saturated_joint.assign(2, 0);
   r.margin_ref = r.margin_plant = Vector6d::Constant(0.01);
   return r;
+}
+
+// the histogram's quantiles: within 0.5 % of the exact order statistic, and never outside the
+// samples' own range (E2's tension, all within 3.002-3.28 N, once had a median of 2.996 N)
+TEST(RunFigures, HistogramQuantilesLieWithinTheSamplesAndHalfABinOfTheTruth) {
+  LogHistogram h;
+  for (int i = 0; i < 1000; ++i) h.add(3.002 + 0.0001 * i);  // 3.002 .. 3.1019
+  EXPECT_GE(h.quantile(0.5), 3.002);
+  EXPECT_LE(h.quantile(0.5), 3.1019);
+  EXPECT_GE(h.quantile(0.0), 3.002);
+  EXPECT_LE(h.quantile(1.0), 3.1019 + 1e-12);
+  LogHistogram u;
+  for (int i = 1; i <= 10000; ++i) u.add(0.01 * i);  // 0.01 .. 100
+  for (const double q : {0.1, 0.5, 0.9, 0.99}) {
+    const double exact = 0.01 * std::ceil(q * 10000);
+    EXPECT_NEAR(u.quantile(q), exact, 0.005 * exact) << q;
+  }
 }
 
 TEST(RunFigures, ChatterIsTheRmsSecondDifferenceOfTheTorqueOverItsRating) {
