@@ -41,17 +41,22 @@ std::string relaxation_note(const json& summary, const std::string& metric) {
     return {};
   static const char* axes[] = {"x", "y", "z", "rx", "ry", "rz"};
   std::string note = "the band was relaxed on " + std::to_string(relaxed->get<long long>()) +
-                     " infeasible cycles (joint limits, T-N and the band could not all hold):";
+                     " infeasible cycles (joint limits, T-N and the band could not all hold)";
   char buf[96];
+  std::string left, slack;
   for (std::size_t i = 0; i < 6; ++i) {
-    const long long n = (*by_axis)[i].get<long long>();
-    if (n == 0) continue;
     const double out = (*outside)[i].get<double>();
-    std::snprintf(buf, sizeof buf, " %s on %lld, reference up to %.3g %s outside;", axes[i], n,
-                  i < 3 ? out * 1e3 : out, i < 3 ? "mm" : "deg");
-    note += buf;
+    if (out > 0.0) {
+      std::snprintf(buf, sizeof buf, "%s%s by up to %.3g %s", left.empty() ? "" : ", ", axes[i],
+                    i < 3 ? out * 1e3 : out, i < 3 ? "mm" : "deg");
+      left += buf;
+    }
+    const long long n = (*by_axis)[i].get<long long>();
+    if (n > 0) slack += std::string(slack.empty() ? "" : ", ") + axes[i] + " " + std::to_string(n);
   }
-  note.back() = '.';
+  note += left.empty() ? "; the reference stayed inside" : "; the reference left it on " + left;
+  if (!slack.empty()) note += " (cycles with slack per row: " + slack + ")";
+  note += '.';
   return note;
 }
 

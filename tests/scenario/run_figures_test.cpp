@@ -117,9 +117,9 @@ TEST(RunFigures, RelaxationIsCountedPerBandAxisAndTheExcursionPerAxis) {
   EXPECT_FALSE(evaluate_expectations(sc, s));
   const std::string note = s["verdict"][0]["note"].get<std::string>();
   EXPECT_NE(note.find("relaxed on 3 infeasible cycles"), std::string::npos) << note;
-  EXPECT_NE(note.find("z on 3, reference up to 3 mm outside"), std::string::npos) << note;
-  EXPECT_NE(note.find("rx on 1"), std::string::npos) << note;
-  EXPECT_EQ(note.find(" x on"), std::string::npos) << note;
+  EXPECT_NE(note.find("the reference left it on z by up to 3 mm"), std::string::npos) << note;
+  EXPECT_NE(note.find("(cycles with slack per row: z 3, rx 1)"), std::string::npos) << note;
+  EXPECT_EQ(note.find("x by"), std::string::npos) << note;  // x never left the band
 }
 
 }  // namespace
