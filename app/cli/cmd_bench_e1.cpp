@@ -73,7 +73,7 @@ void add_bench_e1_commands(Commands& c) {
                   m.opt.timestep);
       std::printf("  bare MuJoCo (mj_step, zero controls)  %8.2f x real time\n", bare_rtf);
       std::printf("  duet closed loop (IK, stabilizer, log) %8.2f x real time\n", loop_rtf);
-      std::printf("  ratio                                  %8.3f   (goal >= 0.7)\n", loop_rtf / bare_rtf);
+      std::printf("  ratio                                  %8.3f   (goal >= 0.8)\n", loop_rtf / bare_rtf);
     }
     c.exit_code = r.exit_code == kExitOk || r.exit_code == kExitExpectFailed ? kExitOk : r.exit_code;
   });
