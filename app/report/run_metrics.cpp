@@ -12,12 +12,16 @@ using json = nlohmann::json;
 using T = RunMetrics::Totals;
 constexpr double kRad2Deg = 180.0 / M_PI;
 
-// a 6-vector [m, m, m, rad, rad, rad] as reported: [m, m, m, deg, deg, deg]
-json report_units(Vector6d v) {
-  v.tail<3>() *= kRad2Deg;
+json six(const Vector6d& v) {
   json a = json::array();
   for (int i = 0; i < 6; ++i) a.push_back(v[i]);
   return a;
+}
+
+// a 6-vector [m, m, m, rad, rad, rad] as reported: [m, m, m, deg, deg, deg]
+json report_units(Vector6d v) {
+  v.tail<3>() *= kRad2Deg;
+  return six(v);
 }
 
 double simulated(const RunMetrics& m) { return static_cast<double>(m.totals().cycles) * m.setup().dt; }
@@ -149,12 +153,7 @@ const Figure kFigures[] = {
     {"qp.relaxed_cycles", When::always, true, [](const RunMetrics& m) { return json(m.totals().relaxed); }},
     // which band rows the relaxed cycles moved, and by how much at most (m/s², rad/s² of d̈)
     {"qp.relaxed_cycles_by_axis", When::always, true, [](const RunMetrics& m) { return json(m.totals().relaxed_by_axis); }},
-    {"qp.band_slack.max_abs", When::always, true,
-     [](const RunMetrics& m) {
-       json a = json::array();
-       for (int i = 0; i < 6; ++i) a.push_back(m.totals().max_band_slack[i]);
-       return a;
-     }},
+    {"qp.band_slack.max_abs", When::always, true, [](const RunMetrics& m) { return six(m.totals().max_band_slack); }},
     {"qp.held_cycles", When::always, true, [](const RunMetrics& m) { return json(m.totals().held); }},
     {"qp.max_iterations", When::always, true, [](const RunMetrics& m) { return json(m.totals().max_iterations); }},
     {"tracking.primary_rms_position", When::always, true,

@@ -67,9 +67,12 @@ void BimanualBand::compute(const CycleState& state, BlockSlice out, CycleReport&
 
 namespace {
 
+// the QP plans on the actuator's T-N curve shrunk by the headroom: τ_max and q̇_max times this
+double planning_scale(const IKSettings& s) { return 1.0 - s.tn_headroom; }
+
 // the curve the QP plans with: the actuator's, shrunk by the headroom
 TorqueSpeedRows planning_curve(const RobotModel& model, const IKSettings& s) {
-  const double scale = 1.0 - s.tn_headroom;
+  const double scale = planning_scale(s);
   return TorqueSpeedRows(scale * model.tau_max(), scale * model.qd_max(), VectorXd::Constant(model.nv(), s.tn_knee));
 }
 
@@ -118,9 +121,9 @@ void JointLimitBlock::configure(const IKSettings& s) {
   set_damper(bounds_, s.joint_omega_n, s.joint_xi, s);
   bounds_.qdd_max = s.qdd_max;
   bounds_.margin = s.joint_limit_margin;
-  // the speed at which the planned T-N curve, (1 − h) of the actuator's, gives no more torque
+  // the speed at which the planned T-N curve gives no more torque
   if (s.joint_speed_limits)
-    bounds_.qd_limit = (1.0 - s.tn_headroom) * qd_max_;
+    bounds_.qd_limit = planning_scale(s) * qd_max_;
   else
     bounds_.qd_limit.resize(0);
 }

@@ -99,18 +99,22 @@ TEST(Damper, SlowRootIsTheSlowPoleOfTheClosedLoop) {
   }
 }
 
+// the damper about the limits, moved inward by the margin (0: the limits themselves)
 TEST(JointLimits, BoundsAreTheDamperOfEquations32And33) {
   const RobotModel& m = duet_model();
   test::Random rnd(23);
   JointLimitBounds jl(m.q_low(), m.q_high());
   jl.lookahead = false;
-  const VectorXd q = rnd.q(m), qd = rnd.vector(m.nv(), 1.0);
-  jl.compute(q, qd);
-  const double w = jl.omega_n, xi = jl.xi;
-  const VectorXd lower = w * w * (m.q_low() - q) - 2 * xi * w * qd;
-  const VectorXd upper = w * w * (m.q_high() - q) - 2 * xi * w * qd;
-  EXPECT_LT((jl.lower() - lower).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_LT((jl.upper() - upper).cwiseAbs().maxCoeff(), 1e-12);
+  for (const double margin : {0.0, 0.002}) {
+    jl.margin = margin;
+    const VectorXd q = rnd.q(m), qd = rnd.vector(m.nv(), 1.0);
+    jl.compute(q, qd);
+    const double w = jl.omega_n, xi = jl.xi;
+    const VectorXd lower = w * w * (m.q_low().array() + margin - q.array()).matrix() - 2 * xi * w * qd;
+    const VectorXd upper = w * w * (m.q_high().array() - margin - q.array()).matrix() - 2 * xi * w * qd;
+    EXPECT_LT((jl.lower() - lower).cwiseAbs().maxCoeff(), 1e-12) << margin;
+    EXPECT_LT((jl.upper() - upper).cwiseAbs().maxCoeff(), 1e-12) << margin;
+  }
 }
 
 // the speed bound: q̈ keeps the next sample's speed q̇ + q̈Δt within ±q̇_limit, intersected with the
@@ -153,22 +157,6 @@ TEST(JointLimits, SpeedBoundKeepsTheNextSampleWithinTheLimit) {
   jl.compute(q, qd);
   const VectorXd lower = jl.omega_n * jl.omega_n * (m.q_low() - q) - 2 * jl.xi * jl.omega_n * qd;
   EXPECT_LT((jl.lower() - lower).cwiseAbs().maxCoeff(), 1e-12);
-}
-
-// the margin: the damper of (32)-(33) about the limits moved inward by it
-TEST(JointLimits, MarginMovesTheDampersLimitsInward) {
-  const RobotModel& m = duet_model();
-  test::Random rnd(26);
-  JointLimitBounds jl(m.q_low(), m.q_high());
-  jl.lookahead = false;
-  jl.margin = 0.002;
-  const VectorXd q = rnd.q(m), qd = rnd.vector(m.nv(), 1.0);
-  jl.compute(q, qd);
-  const double w = jl.omega_n, xi = jl.xi;
-  const VectorXd lower = w * w * (m.q_low().array() + 0.002 - q.array()).matrix() - 2 * xi * w * qd;
-  const VectorXd upper = w * w * (m.q_high().array() - 0.002 - q.array()).matrix() - 2 * xi * w * qd;
-  EXPECT_LT((jl.lower() - lower).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_LT((jl.upper() - upper).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 TEST(TorqueSpeed, RowsReproduceInverseDynamics) {
