@@ -158,7 +158,8 @@ set_tests_properties(cli.memory_flat PROPERTIES LABELS "slow" TIMEOUT 1800)
 # convergence with the physics step (docs/fidelity.md): each run at plant steps of 1, 0.5, 0.25 and
 # 0.1 ms gives the plant figures of 0.1 ms within 0.5 mm / 0.05° (E2 also the force within 2 % of f),
 # and passes its own expect: lines; every scenario in full
-foreach(name e1_tracking_constrained e1_tracking_task e2_tension_constrained e2_tension_task)
+foreach(name e1_tracking_constrained e1_tracking_task e2_tension_constrained e2_tension_task
+             e2_press_constrained e2_press_task)
   set(force_tolerance 0.02)
   if(name MATCHES "^e1_")
     set(force_tolerance -)

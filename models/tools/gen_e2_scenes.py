@@ -83,7 +83,13 @@ def strip_scene():
 
 def boxes_scene():
     tree, root = load()
-    root.find("option").set("noslip_iterations", "20")
+    option = root.find("option")
+    option.set("noslip_iterations", "20")
+    # implicit in velocity: under the semi-implicit Euler step the palms' contact forces on the
+    # pressed row cycle through three values every step (10 N pressing reads 7.4-9.9 N from one step
+    # to the next, at every plant step from 1 to 0.1 ms), so the force figures did not converge with
+    # the step; the implicit step removes the cycle at no measurable cost here (docs/fidelity.md)
+    option.set("integrator", "implicit")
     default = root.find("default")
     box_class = ET.SubElement(default, "default", {"class": "e2_box"})
     ET.SubElement(box_class, "geom", type="box", contype="1", conaffinity="3", condim="4", priority="1",
