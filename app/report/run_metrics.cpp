@@ -218,6 +218,8 @@ const Figure kFigures[] = {
     {"object.force.commanded", When::object, true, [](const RunMetrics& m) { return json(commanded_force(m)); }},
     {"object.force.measured.median", When::object_measured, true,
      [](const RunMetrics& m) { return json(m.totals().object_force.quantile(0.5)); }},
+    {"object.force.measured.mean", When::object_measured, true,
+     [](const RunMetrics& m) { return json(m.totals().object_force.mean()); }},
     {"object.force.measured.min", When::object_measured, true,
      [](const RunMetrics& m) { return json(m.totals().object_force_min); }},
     {"object.force.measured.max", When::object_measured, true,

@@ -130,7 +130,7 @@ bool ClosedLoop::control(const ik::HandTargets& targets, double t) {
     failure_ = "non-finite torque from the stabilizer at t = " + std::to_string(t) + " s";
     return false;
   }
-  robot_.hold_other_joints();
+  robot_.hold_other_joints(stabilizer_.commanded_acceleration());
   robot_.plant.set_torques(robot_.qp_set, rec_.tau);
   return true;
 }

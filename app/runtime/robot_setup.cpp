@@ -38,47 +38,63 @@ RobotSetup RobotSetup::load(const std::string& urdf, const std::string& mjcf, co
   r.plant.set_joint_state(r.qp_set, r.q_home_qp, VectorXd::Zero(r.qp_set.size()));
   r.plant.set_joint_state(r.other_set, r.q_home_other, VectorXd::Zero(r.other_set.size()));
 
-  // PD gains of the held joints, critically damped at ω on the joint's own diagonal inertia.
-  // [NUMERIC] ω = 10 rad/s: the torso and arms couple into these joints, and diagonal gains much
-  // stiffer than that make the hand hop (docs/robot.md). The wheels hold the base with a velocity
-  // loop (through the floor a wheel moves ~0.5 kg·m², not its own 0.01): 10 N·m·s/rad, and a weak
-  // position term against creep.
+  // The held joints' servo: critically damped at ω on the full mass matrix (hold_other_joints).
+  // [NUMERIC] ω = 30 rad/s, chosen by measurement (docs/robot.md "The joints outside the QP"). A
+  // diagonal PD, τ = M_ii (ω² e − 2ω ė) + bias, left the fingers to be flung by the wrist (E1 at
+  // 0.1 Hz / 25° with the stabilizer at ω = 30: the hands 2.7 mm past the band on y) and is not
+  // stable much stiffer than 10 rad/s. The wheels hold the base with a velocity loop (through the
+  // floor a wheel moves ~0.5 kg·m², not its own 0.01): 10 N·m·s/rad, and a weak position term
+  // against creep.
   const mjModel& m = r.plant.model();
-  const mjData& d = r.plant.data();
-  const double omega = 10.0;
+  const double omega = 30.0;
   r.kp_other.resize(r.other_set.size());
   r.kd_other.resize(r.other_set.size());
   r.coupled_dof_.assign(static_cast<std::size_t>(r.other_set.size()), -1);
+  r.wheel_.assign(static_cast<std::size_t>(r.other_set.size()), false);
   for (int i = 0; i < r.other_set.size(); ++i) {
     const std::string& name = others[static_cast<std::size_t>(i)];
-    const int dof = r.other_set.dof_adr[static_cast<std::size_t>(i)];
     if (name.rfind("wheel", 0) == 0) {
+      r.wheel_[static_cast<std::size_t>(i)] = true;
       r.kp_other[i] = 5.0;
       r.kd_other[i] = 10.0;
       continue;
     }
-    const double inertia = d.qM[m.dof_Madr[dof]];
-    r.kp_other[i] = inertia * omega * omega;
-    r.kd_other[i] = 2.0 * inertia * omega;
+    r.kp_other[i] = omega * omega;
+    r.kd_other[i] = 2.0 * omega;
     // a joint coupled to this one by an equality (the gripper's mimic finger): its load is ours
     const int mimic = mj_name2id(&m, mjOBJ_JOINT, (name + "_mimic").c_str());
     if (mimic >= 0) r.coupled_dof_[static_cast<std::size_t>(i)] = m.jnt_dofadr[mimic];
   }
+  r.a_full_.setZero(m.nv);
+  r.Ma_full_.setZero(m.nv);
   r.q_other_.resize(r.other_set.size());
   r.qd_other_.resize(r.other_set.size());
   r.tau_other_.resize(r.other_set.size());
   return r;
 }
 
-void RobotSetup::hold_other_joints() {
+void RobotSetup::hold_other_joints(const Eigen::Ref<const VectorXd>& qdd_qp) {
   plant.read_q(other_set, q_other_);
   plant.read_qd(other_set, qd_other_);
+  const mjModel& m = plant.model();
   const mjData& d = plant.data();
+  a_full_.setZero();  // the base: 0, as the stabilizer's model has it
+  for (int k = 0; k < qp_set.size(); ++k) a_full_[qp_set.dof_adr[static_cast<std::size_t>(k)]] = qdd_qp[k];
   for (int i = 0; i < other_set.size(); ++i) {
-    const int dof = other_set.dof_adr[static_cast<std::size_t>(i)];
-    const int coupled = coupled_dof_[static_cast<std::size_t>(i)];
-    tau_other_[i] = kp_other[i] * (q_home_other[i] - q_other_[i]) - kd_other[i] * qd_other_[i] + d.qfrc_bias[dof] +
-                    (coupled >= 0 ? d.qfrc_bias[coupled] : 0.0);
+    const auto ui = static_cast<std::size_t>(i);
+    if (wheel_[ui]) continue;
+    const double a = kp_other[i] * (q_home_other[i] - q_other_[i]) - kd_other[i] * qd_other_[i];
+    a_full_[other_set.dof_adr[ui]] = a;
+    if (coupled_dof_[ui] >= 0) a_full_[coupled_dof_[ui]] = a;  // the mimic finger moves with its driver
+  }
+  mj_mulM(&m, &d, Ma_full_.data(), a_full_.data());
+  for (int i = 0; i < other_set.size(); ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const int dof = other_set.dof_adr[ui];
+    const int coupled = coupled_dof_[ui];
+    const double bias = d.qfrc_bias[dof] + (coupled >= 0 ? d.qfrc_bias[coupled] : 0.0);
+    tau_other_[i] = wheel_[ui] ? kp_other[i] * (q_home_other[i] - q_other_[i]) - kd_other[i] * qd_other_[i] + bias
+                               : Ma_full_[dof] + (coupled >= 0 ? Ma_full_[coupled] : 0.0) + bias;
   }
   plant.set_torques(other_set, tau_other_);
 }

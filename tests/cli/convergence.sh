@@ -2,7 +2,7 @@
 # Convergence with the physics step (docs/fidelity.md): the scenario at plant steps of 1, 0.5, 0.25
 # and 0.1 ms (control.substeps 1, 2, 4, 10; control still at Δt) gives the same plant figures as at
 # 0.1 ms, within a stated tolerance: the largest relative error per axis within TOL_P m / TOL_O deg,
-# the largest joint-limit overrun within 0.1 mrad and, with an object, the median, min and max of the
+# the largest joint-limit overrun within 0.1 mrad and, with an object, the mean, min and max of the
 # measured force within TOL_F of the commanded force (a fraction; '-' leaves the force out). Each run
 # must also pass its own expect: lines.
 # usage: convergence.sh DUET SCENARIO OUT_DIR TOL_P TOL_O TOL_F [--set KEY=VALUE ...]
@@ -36,7 +36,12 @@ report("joint limits, plant overrun (rad)", {s: r["joint_limits"]["max_violation
 force = fine.get("object", {}).get("force", {})
 if "measured" in force and sys.argv[4] != "-":
     fc = force["commanded"]
-    for q in ("median", "min", "max"):
+    for q in ("mean", "min", "max"):
         report(f"object force {q} (N)", {s: r["object"]["force"]["measured"][q] for s, r in runs.items()}, tol_f * fc)
+    # the median is printed, not judged: where the force sits at two levels for about half the
+    # measured time each (E2 press: holding 9.75 N, carrying 10.2 N) it jumps between them with a
+    # small change of either share, a property of the statistic, not of the plant (docs/fidelity.md)
+    print("object force median (N), not judged " +
+          "  ".join(f"{1.0 / s:4.2f} ms: {r['object']['force']['measured']['median']:10.5f}" for s, r in runs.items()))
 sys.exit(0 if ok else 1)
 PY

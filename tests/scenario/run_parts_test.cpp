@@ -279,6 +279,7 @@ TEST(RunMetrics, WritesEveryFigureAnExpectLineMayNameWithAnObjectAndFaults) {
   for (const std::string& name : summary_metrics()) EXPECT_NE(find_figure(s, name), nullptr) << name;
   EXPECT_DOUBLE_EQ(figure(s, "object.force.commanded"), 10.0);
   EXPECT_DOUBLE_EQ(figure(s, "object.force.measured.min"), 8.0);
+  EXPECT_NEAR(figure(s, "object.force.measured.mean"), (8.0 + 10.0 + 11.0) / 3.0, 1e-12);
   EXPECT_DOUBLE_EQ(figure(s, "object.force.relative_error.max_abs"), 0.2);
   EXPECT_EQ(s["faults"]["pushes"].size(), 1u);
   EXPECT_EQ(s["object"]["type"], "boxes");

@@ -46,6 +46,8 @@ class InverseDynamicsStabilizer final : public Stabilizer {
   // joint i's torque was clamped to the T-N curve in the last compute(); some joint's was
   bool saturated(Eigen::Index i) const { return saturated_joint_[i]; }
   bool saturated() const { return saturated_joint_.any(); }
+  // the acceleration of the last compute(): q̈_ref + K_p(q_ref − q) + K_d(q̇_ref − q̇), Fig. 3(c)
+  const VectorXd& commanded_acceleration() const { return a_; }
 
  private:
   const RobotModel& model_;
