@@ -103,6 +103,9 @@ duet_scenario_variant(e1_constrained_skipped_cycles e1_tracking_constrained.yaml
 # the whole 103 s, the scenario's own claim at the plant (docs/faults.md, docs/fidelity.md)
 duet_scenario_variant(e1_constrained_model_error e1_tracking_constrained.yaml
   "faults.model_error={mass_scale: 1.1, payload: 0.5}")
+# and lighter: every link 10 % lighter, still 0.5 kg in each hand
+duet_scenario_variant(e1_constrained_model_light e1_tracking_constrained.yaml
+  "faults.model_error={mass_scale: 0.9, payload: 0.5}")
 # and their log rows carry no QP figures of the cycle before
 add_test(NAME cli.skipped_cycles_log
   COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/skipped_cycles_log.sh $<TARGET_FILE:duet>
