@@ -55,7 +55,7 @@ json row_of(const Plan& p, const PlannedRun& r) {
   const RunStatus st = run_status(p, r);
   json row{{"id", r.id}};
   for (std::size_t i = 0; i < r.labels.size(); ++i) row[p.meta["axes"][i]["name"].get<std::string>()] = r.labels[i];
-  row["seed"] = r.seed;  // the resolved scenario's (an axis named seed: the same number)
+  if (!row.contains("seed")) row["seed"] = r.seed;  // the resolved scenario's, unless an axis is named so
   row["state"] = state_name(st.state);
   row["exit_code"] = st.exit_code < 0 ? json(nullptr) : json(st.exit_code);
   row["out"] = r.out;
