@@ -171,3 +171,18 @@ endforeach()
 
 # the size rules of docs/architecture.md: no source file over 600 lines, no function over 100
 add_test(NAME style.sizes COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check_sizes.py ${CMAKE_SOURCE_DIR})
+
+# duet sweep (docs/sweeps.md) on a short 24-run sweep (3 s runs: the backends, not E1's claim):
+# GNU parallel killed half-way and resumed reruns exactly the runs not complete; run-one writes what
+# duet run writes. Slurm for real on a one-node cluster of this machine (scripts/slurm-localhost):
+# the same sweep gives the same log.csv run by run as GNU parallel; skipped (77) only where the
+# daemons cannot start, saying why.
+add_test(NAME cli.sweep_parallel_resume
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/sweep_resume.sh $<TARGET_FILE:duet>
+          ${CMAKE_SOURCE_DIR}/tests/data/sweeps/short_24.yaml ${DUET_SCENARIO_RUNS}/sweep_resume)
+set_tests_properties(cli.sweep_parallel_resume PROPERTIES LABELS "sweep" TIMEOUT 300 SKIP_RETURN_CODE 77)
+add_test(NAME cli.sweep_slurm_matches_parallel
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/sweep_slurm.sh $<TARGET_FILE:duet> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_SOURCE_DIR}/tests/data/sweeps/short_24.yaml ${DUET_SCENARIO_RUNS}/sweep_slurm)
+set_tests_properties(cli.sweep_slurm_matches_parallel PROPERTIES LABELS "sweep" TIMEOUT 600 SKIP_RETURN_CODE 77
+  RUN_SERIAL TRUE)

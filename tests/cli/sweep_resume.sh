@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# duet sweep through GNU parallel, killed half-way and resumed: the resume runs exactly the runs
+# that were not complete (interrupted, killed before their summary, never started) and leaves the
+# complete ones untouched; a run-one writes what `duet run` writes (the same log.csv, scenario.yaml).
+# usage: sweep_resume.sh DUET SWEEP_FILE OUT_DIR   (SWEEP_FILE: tests/data/sweeps/short_24.yaml)
+set -euo pipefail
+duet=$1 sweep=$2 out=$3
+command -v parallel >/dev/null || { echo "SKIP: GNU parallel is not installed (Debian package parallel: scripts/setup)"; exit 77; }
+rm -rf "$out"
+mkdir -p "$out"
+dir=$out/sweep
+"$duet" sweep plan "$sweep" --out "$dir"
+total=$(wc -l < "$dir/runs.jsonl")
+
+# run 0 by hand with `duet run` and the manifest's overrides: run-one must give the same files
+/usr/bin/python3 - "$dir/runs.jsonl" > "$out/run0.args" <<'PY'
+import json, sys
+r = json.loads(open(sys.argv[1]).readline())
+print(r["scenario"])
+for o in r["overrides"]:
+    print("--set"); print(o)
+PY
+mapfile -t args < "$out/run0.args"
+"$duet" run "${args[@]}" --quiet --no-timing --out "$out/by_hand"
+
+# states of the runs, from their summaries (independently of duet sweep status)
+states() {
+  /usr/bin/python3 - "$dir" "$total" <<'PY'
+import json, os, sys
+d, n = sys.argv[1], int(sys.argv[2])
+for i in range(n):
+    p = os.path.join(d, "runs", "%04d" % i, "summary.json")
+    try:
+        s = json.load(open(p))
+        state = "interrupted" if s["interrupted"] else "complete"
+    except (OSError, ValueError):
+        state = "missing"
+    print(i, state)
+PY
+}
+complete_count() { { find "$dir/runs" -name summary.json 2>/dev/null || true; } | wc -l; }
+
+# a run inside its loop: its log written, its summary not yet
+one_running() {
+  local d
+  for d in "$dir"/runs/*/; do  # (no folder yet: the literal pattern, which holds no log.csv)
+    [[ -f "$d/log.csv" && ! -f "$d/summary.json" ]] && return 0
+  done
+  return 1
+}
+
+# the sweep in its own process group; killed (SIGTERM to the group: parallel and the runs) once a
+# quarter of the runs are done and a run is inside its loop (or, failing that, three quarters done)
+setsid "$duet" sweep parallel "$dir" --jobs 2 > "$out/first.out" 2>&1 &
+pid=$!
+for _ in $(seq 6000); do
+  n=$(complete_count)
+  (( (n >= total / 4 && n < total) )) && one_running && break
+  (( n >= 3 * total / 4 )) && break
+  sleep 0.01
+done
+kill -TERM -- "-$pid" 2>/dev/null || kill -TERM "$pid"
+wait "$pid" || true
+sleep 0.5  # the group's last runs writing their interrupted summaries
+states > "$out/before.txt"
+done_before=$(grep -c ' complete$' "$out/before.txt" || true)
+interrupted_before=$(grep -c ' interrupted$' "$out/before.txt" || true)
+echo "killed: $done_before complete, $interrupted_before interrupted, $((total - done_before - interrupted_before)) not written of $total"
+(( done_before > 0 && done_before < total )) || { echo "FAIL: the kill did not land half-way ($done_before of $total complete)"; exit 1; }
+(( interrupted_before > 0 )) || { echo "FAIL: no run was interrupted inside its loop (none left an interrupted summary)"; exit 1; }
+for i in $(awk '$2 == "complete" {print $1}' "$out/before.txt"); do
+  sha256sum "$dir/runs/$(printf %04d "$i")/summary.json"
+done > "$out/complete_before.sha"
+
+touch "$out/marker"
+sleep 0.05
+"$duet" sweep parallel "$dir" --jobs 2 > "$out/resume.out" 2>&1 || { cat "$out/resume.out"; echo "FAIL: the resume did not complete the sweep"; exit 1; }
+states > "$out/after.txt"
+rerun=$(find "$dir/runs" -name summary.json -newer "$out/marker" | wc -l)
+echo "resumed: $rerun runs rerun"
+[[ $(grep -c ' complete$' "$out/after.txt") -eq $total ]] || { echo "FAIL: not every run is complete after the resume"; cat "$out/after.txt"; exit 1; }
+[[ $rerun -eq $((total - done_before)) ]] || { echo "FAIL: the resume ran $rerun runs, $((total - done_before)) were not complete"; exit 1; }
+sha256sum --quiet -c "$out/complete_before.sha" || { echo "FAIL: the resume rewrote a complete run"; exit 1; }
+"$duet" sweep status "$dir"
+
+# run-one = duet run
+for f in log.csv scenario.yaml; do
+  cmp "$out/by_hand/$f" "$dir/runs/0000/$f" || { echo "FAIL: run-one's $f differs from duet run's"; exit 1; }
+done
+echo "run-one wrote what duet run writes (log.csv, scenario.yaml)"
