@@ -32,12 +32,19 @@ std::string scalar_key(const YamlReader& r, const YAML::Node& key, const std::st
   return key.Scalar();
 }
 
-// `set:` and a `list:` entry: a map of scenario keys to values
-std::vector<SweepOverride> override_map(const YamlReader& r, const YAML::Node& m, const std::string& path) {
+// `set:` and a `list:` entry: a map of scenario keys to values; an entry's `label` (when `label` is
+// given) is its name in the tables and maps, not a scenario key
+std::vector<SweepOverride> override_map(const YamlReader& r, const YAML::Node& m, const std::string& path,
+                                        std::string* label = nullptr) {
   if (!m.IsMap() || m.size() == 0) r.fail(m, path, "expected a map of scenario keys to values (KEY: VALUE)");
   std::vector<SweepOverride> v;
   for (const auto& kv : m) {
     const std::string key = scalar_key(r, kv.first, path);
+    if (label && key == "label") {
+      if (!kv.second.IsScalar() || kv.second.Scalar().empty()) r.fail(kv.second, path + ".label", "expected a name");
+      *label = kv.second.Scalar();
+      continue;
+    }
     for (const SweepOverride& o : v)
       if (o.assignment.substr(0, o.assignment.find('=')) == key)
         r.fail(kv.first, YamlReader::join(path, key), "duplicate key");
@@ -64,9 +71,12 @@ std::vector<AxisValue> list_values(const YamlReader& r, const YAML::Node& list, 
   std::vector<AxisValue> v;
   for (std::size_t j = 0; j < list.size(); ++j) {
     AxisValue a;
-    a.overrides = override_map(r, list[j], path + "." + std::to_string(j));
+    std::string label;
+    a.overrides = override_map(r, list[j], path + "." + std::to_string(j), &label);
+    if (a.overrides.empty()) r.fail(list[j], path + "." + std::to_string(j), "an entry that sets no scenario key");
     for (const SweepOverride& o : a.overrides)
       a.label += (a.label.empty() ? "" : " / ") + o.assignment.substr(o.assignment.find('=') + 1);
+    if (!label.empty()) a.label = label;
     v.push_back(std::move(a));
   }
   return v;
