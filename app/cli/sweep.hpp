@@ -42,7 +42,8 @@ struct SweepAxis {
 struct SweepFile {
   std::string file;       // as given
   std::string name, description;
-  std::string scenario;   // absolute path of the base scenario
+  std::string scenario;   // absolute path of the base scenario (what the manifest names)
+  std::string scenario_shown;  // the same as found from the working directory (what messages name)
   std::string scenario_where;
   std::vector<SweepOverride> set;  // every run's
   std::vector<SweepAxis> axes;     // grid product, the first axis slowest

@@ -136,13 +136,15 @@ SweepAxis read_axis(const YamlReader& r, const YAML::Node& axis, const std::stri
   return a;
 }
 
+// the base scenario: relative to the sweep file's folder, else duet's data folder (as the user would
+// name it: the path the plan's messages show)
 fs::path scenario_path(const YamlReader& r, const YAML::Node& root) {
   const std::string given = r.string(root, "", "scenario", "");
   if (given.empty()) r.fail(root["scenario"] ? root["scenario"] : root, "scenario", "the base scenario file is required");
-  fs::path p = fs::path(r.file()).parent_path() / given;  // relative to the sweep file
+  fs::path p = (fs::path(r.file()).parent_path() / given).lexically_normal();
   if (fs::path(given).is_absolute() || !fs::exists(p)) p = data_path(given);
   if (!fs::is_regular_file(p)) r.fail(root["scenario"], "scenario", "no such scenario file: " + given);
-  return fs::absolute(p).lexically_normal();
+  return p;
 }
 
 void read_collect(const YamlReader& r, const YAML::Node& root, SweepFile& s) {
@@ -180,7 +182,8 @@ SweepFile read_sweep(const std::string& path) {
   s.file = path;
   s.name = r.string(root, "", "name", fs::path(path).stem().string());
   s.description = r.string(root, "", "description", "");
-  s.scenario = scenario_path(r, root).string();
+  s.scenario_shown = scenario_path(r, root).string();
+  s.scenario = fs::absolute(s.scenario_shown).lexically_normal().string();
   s.scenario_where = at_mark(path, root["scenario"].Mark());
   if (root["set"]) s.set = override_map(r, root["set"], "set");
   const YAML::Node axes = root["axes"];
@@ -206,10 +209,14 @@ std::string key_of(const std::string& assignment) { return assignment.substr(0, 
                                       const SweepFile& sweep, int id) {
   for (const SweepOverride* o : given)
     if (e.where() == "--set " + o->assignment) throw InputError(o->where, o->path, e.what());
-  for (const SweepOverride* o : given) {
-    const std::string k = key_of(o->assignment);
-    if (!e.key().empty() && (e.key().rfind(k, 0) == 0 || k.rfind(e.key(), 0) == 0))
-      throw InputError(o->where, o->path, e.what());
+  // the scenario names a key of the override's, or the override's parent (the map it added to)
+  for (const bool parent : {false, true}) {
+    for (const SweepOverride* o : given) {
+      std::string k = key_of(o->assignment);
+      if (parent) k = k.substr(0, k.rfind('.') == std::string::npos ? 0 : k.rfind('.') + 1);
+      if (!e.key().empty() && !k.empty() && (e.key().rfind(k, 0) == 0 || k.rfind(e.key(), 0) == 0))
+        throw InputError(o->where, o->path, e.what());
+    }
   }
   std::string sets;
   for (const SweepOverride* o : given) sets += " --set " + o->assignment;
@@ -247,7 +254,7 @@ std::vector<PlannedRun> plan_sweep(const SweepFile& sweep) {
     }
     for (const SweepOverride* o : given) run.overrides.push_back(o->assignment);
     try {
-      run.seed = load_scenario(sweep.scenario, run.overrides).seed;
+      run.seed = load_scenario(sweep.scenario_shown, run.overrides).seed;
     } catch (const InputError& e) {
       rethrow_at_override(e, given, sweep, static_cast<int>(id));
     }

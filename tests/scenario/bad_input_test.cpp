@@ -27,7 +27,7 @@ const fs::path kCorpus = fs::path(DUET_TEST_DATA_DIR) / "bad_inputs";
 
 struct Case {
   int line = 0;                   // of cases.txt
-  std::string kind;               // scenario, set, urdf, mjcf, home, csv, qp, compare
+  std::string kind;               // scenario, set, urdf, mjcf, home, csv, qp, compare, sweep
   std::vector<std::string> args;  // of `duet`, paths relative to the corpus folder
   std::string fragment;           // the message must contain it
   std::string text;               // the command as written
@@ -169,7 +169,7 @@ TEST_F(BadInputCorpus, EveryCaseExitsTwoWithItsMessageAndWritesNothing) {
     std::vector<std::string> args = c.args;
     if (args[0] == "run" || args[0] == "render") {
       args.insert(args.end(), {"--quiet", "--out", results.string()});
-    } else if (args[0] == "compare") {
+    } else if (args[0] == "compare" || (args[0] == "sweep" && args.size() > 1 && args[1] == "plan")) {
       args.insert(args.end(), {"--out", results.string()});
     }
     const Outcome o = run_duet(args, scratch_);

@@ -1,0 +1,5 @@
+# an explicit list without entries
+scenario: ../base.yaml
+axes:
+  - name: speed
+    list: []

@@ -1,0 +1,3 @@
+# a sweep without axes
+scenario: ../base.yaml
+set: {duration: 0.1}

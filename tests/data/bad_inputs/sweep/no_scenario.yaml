@@ -1,0 +1,4 @@
+# the base scenario file does not exist
+scenario: ../no_such_scenario.yaml
+axes:
+  - {name: method, key: ik.method, values: [constrained, weighted]}
