@@ -6,7 +6,7 @@
 Two axes or more: a heat map of the worst max |error| / tolerance over the six axes of the relative
 pose (the band of (21)-(22)) against the map's two axes (the sweep file's `map:`, else its first
 two), at the reference and at the plant side by side; one row of maps per value of the other axes.
-A cell is green below 1 (inside the band), red above; the reference's cells are marked ✓ / ✗ (inside
+A cell is green below 1 (inside the band), orange to red above (a log-spaced scale); the reference's cells are marked ✓ / ✗ (inside
 the band or not), the plant's with the run's verdict (pass / FAIL: the scenario's expect: lines).
 One axis: a line plot of the same two figures. A run that is not complete is a grey cell "—".
 Written next to sweep.json as map.png (or line.png) unless --out says otherwise.
@@ -27,6 +27,14 @@ import numpy as np  # noqa: E402
 WHERE = (("reference", "worst_err_over_tol_reference"), ("plant", "worst_err_over_tol_plant"))
 
 
+# the colour bins: green inside the band (< 1), orange to red outside, log-spaced
+BINS = [0.0, 0.5, 0.8, 0.9, 1.0, 1.05, 1.1, 1.25, 1.5, 2.0, 5.0, 10.0, 30.0, 100.0, 1e9]
+
+
+def fmt(x):
+    return "%.3f" % x if x < 10 else "%.1f" % x
+
+
 def ratio(row, key):
     v = row.get(key)
     return float(v) if row.get("state") == "complete" and v is not None else np.nan
@@ -42,13 +50,16 @@ def heat_panel(ax, rows, xa, ya, key, where, norm):
         if r.get("state") != "complete":
             text = "—"
         elif where == "reference":
-            text = "%.2f %s" % (grid[i, j], "✓" if grid[i, j] <= 1 else "✗")
+            text = "%s %s" % (fmt(grid[i, j]), "✓" if grid[i, j] <= 1 else "✗")
         else:
             verdict = "pass" if r.get("expect_pass") else "FAIL"
-            text = "%.2f\n%s" % (grid[i, j], verdict)
+            text = "%s\n%s" % (fmt(grid[i, j]), verdict)
         ax.text(j, i, text, ha="center", va="center", fontsize=8,
                 fontweight="bold" if verdict == "FAIL" or "✗" in text else "normal")
-    cmap = plt.get_cmap("RdYlGn_r").copy()
+    below = sum(1 for b in BINS[1:] if b <= 1.0)  # the bins inside the band: greens; outside: yellow to red
+    colours = list(plt.get_cmap("Greens_r")(np.linspace(0.15, 0.55, below)))
+    colours += list(plt.get_cmap("YlOrRd")(np.linspace(0.12, 0.95, len(BINS) - 1 - below)))
+    cmap = mcolors.ListedColormap(colours)
     cmap.set_bad("#cccccc")
     im = ax.imshow(np.ma.masked_invalid(grid), cmap=cmap, norm=norm, origin="lower", aspect="auto")
     ax.set_xticks(range(len(xs)), xs, fontsize=8)
@@ -65,8 +76,7 @@ def heat_maps(sweep, rows, out):
     xn, yn = m.get("x") or names[0], m.get("y") or names[1]
     others = [n for n in names if n not in (xn, yn)]
     facets = list(itertools.product(*[axes[n]["labels"] for n in others])) or [()]
-    vmax = max([2.0] + [ratio(r, k) for r in rows for _, k in WHERE if not np.isnan(ratio(r, k))])
-    norm = mcolors.TwoSlopeNorm(vmin=0.0, vcenter=1.0, vmax=vmax)
+    norm = mcolors.BoundaryNorm(BINS, len(BINS) - 1)
     fig, grid = plt.subplots(len(facets), 2, figsize=(11, 1.0 + 3.0 * len(facets)), squeeze=False,
                              layout="constrained")
     for f, facet in enumerate(facets):
@@ -75,8 +85,9 @@ def heat_maps(sweep, rows, out):
         for c, (where, key) in enumerate(WHERE):
             ax = grid[f][c]
             im = heat_panel(ax, sel, axes[xn], axes[yn], key, where, norm)
-            ax.set_title("%s%s: max |error| / tolerance" % (title + " — " if title else "", where), fontsize=9)
-    fig.colorbar(im, ax=grid, shrink=0.8, label="worst over x, y, z, rx, ry, rz of max |error| / tolerance")
+            ax.set_title("%s%s: max |error| / tolerance" % (title + "\n" if title else "", where), fontsize=9)
+    bar = fig.colorbar(im, ax=grid, shrink=0.8, label="worst over x, y, z, rx, ry, rz of max |error| / tolerance")
+    bar.set_ticks(BINS[:-1], labels=["%g" % b for b in BINS[:-1]])
     fig.suptitle("%s: reference ✓ inside the band; plant: the scenario's expect: lines" % sweep["name"], fontsize=10)
     fig.savefig(out, dpi=110)
 

@@ -31,9 +31,7 @@ axes:
       - {label: "0.02", trajectory.frequency: 0.02, duration: 53}
       - {label: "0.05", trajectory.frequency: 0.05, duration: 23}
       - {label: "0.1", trajectory.frequency: 0.1, duration: 13}
-figures:
-  - samples_outside_band.reference
-  - samples_outside_band.plant
+figures:                           # besides the default columns (verdict, worst max|error|/tolerance, samples outside the band)
   - joint_limits.max_violation_plant
   - qp.relaxed_cycles
   - qp.held_cycles
