@@ -184,5 +184,4 @@ set_tests_properties(cli.sweep_parallel_resume PROPERTIES LABELS "sweep" TIMEOUT
 add_test(NAME cli.sweep_slurm_matches_parallel
   COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/sweep_slurm.sh $<TARGET_FILE:duet> ${CMAKE_SOURCE_DIR}
           ${CMAKE_SOURCE_DIR}/tests/data/sweeps/short_24.yaml ${DUET_SCENARIO_RUNS}/sweep_slurm)
-set_tests_properties(cli.sweep_slurm_matches_parallel PROPERTIES LABELS "sweep" TIMEOUT 600 SKIP_RETURN_CODE 77
-  RUN_SERIAL TRUE)
+set_tests_properties(cli.sweep_slurm_matches_parallel PROPERTIES LABELS "sweep" TIMEOUT 600 SKIP_RETURN_CODE 77)

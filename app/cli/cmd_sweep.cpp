@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -48,7 +49,10 @@ int spawn_wait(const std::vector<std::string>& args, std::string* out) {
   if (out) close(fds[1]);
   if (err != 0) {
     if (out) close(fds[0]);
-    throw RuntimeFailure("cannot start " + args[0] + ": " + std::strerror(err));
+    const char* hint = err != ENOENT ? "" : args[0] == "parallel" ? " (Debian package parallel: scripts/setup)"
+                                        : args[0] == "sbatch"   ? " (Slurm's client: Debian package slurm-client)"
+                                                                : "";
+    throw RuntimeFailure("cannot start " + args[0] + ": " + std::strerror(err) + hint);
   }
   if (out) {
     char buf[4096];
