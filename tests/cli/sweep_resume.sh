@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # duet sweep through GNU parallel, killed half-way and resumed: the resume runs exactly the runs
 # that were not complete (interrupted, killed before their summary, never started) and leaves the
-# complete ones untouched; a run-one writes what `duet run` writes (the same log.csv, scenario.yaml).
+# complete ones untouched; a run-one writes what `duet run` writes (the same log.csv, scenario.yaml);
+# the manifest is the grid product in order; collect's rows agree with the summaries.
 # usage: sweep_resume.sh DUET SWEEP_FILE OUT_DIR   (SWEEP_FILE: tests/data/sweeps/short_24.yaml)
 set -euo pipefail
 duet=$1 sweep=$2 out=$3
@@ -11,6 +12,22 @@ mkdir -p "$out"
 dir=$out/sweep
 "$duet" sweep plan "$sweep" --out "$dir"
 total=$(wc -l < "$dir/runs.jsonl")
+# the grid product of short_24.yaml written out here: tolerance (slowest) x method x seed (fastest),
+# the sweep's set: first; each run's folder runs/NNNN
+/usr/bin/python3 - "$dir/runs.jsonl" <<'PY'
+import json, sys
+runs = [json.loads(l) for l in open(sys.argv[1])]
+fixed = ["duration=3", "phases.0.duration=0.5", "log.every=10", "faults.noise.position=1.0e-4"]
+tol = [["ik.tolerance.position=0.005", "ik.tolerance.orientation_deg=1"],
+       ["ik.tolerance.position=0.01", "ik.tolerance.orientation_deg=1.5"],
+       ["ik.tolerance.position=0.015", "ik.tolerance.orientation_deg=2"]]
+expected = [fixed + t + ["ik.method=" + m, "seed=%d" % s] for t in tol for m in ("constrained", "weighted") for s in (1, 2, 3, 4)]
+assert len(runs) == 24, len(runs)
+for i, (r, e) in enumerate(zip(runs, expected)):
+    assert r["id"] == i and r["overrides"] == e and r["out"] == "runs/%04d" % i, (i, r, e)
+    assert r["seed"] == int(e[-1].split("=")[1]), r
+print("manifest: the 24 runs in grid order, with their overrides and seeds")
+PY
 
 # run 0 by hand with `duet run` and the manifest's overrides: run-one must give the same files
 /usr/bin/python3 - "$dir/runs.jsonl" > "$out/run0.args" <<'PY'
@@ -88,3 +105,23 @@ for f in log.csv scenario.yaml; do
   cmp "$out/by_hand/$f" "$dir/runs/0000/$f" || { echo "FAIL: run-one's $f differs from duet run's"; exit 1; }
 done
 echo "run-one wrote what duet run writes (log.csv, scenario.yaml)"
+
+# collect: each row's worst max|error|/tolerance and verdict recomputed from the run's summary.json
+"$duet" sweep collect "$dir" --no-maps
+/usr/bin/python3 - "$dir" <<'PY'
+import csv, json, os, sys
+d = sys.argv[1]
+rows = list(csv.DictReader(open(os.path.join(d, "sweep.csv"))))
+assert len(rows) == 24, len(rows)
+for r in rows:
+    s = json.load(open(os.path.join(d, r["out"], "summary.json")))
+    assert r["state"] == "complete" and int(r["exit_code"]) == s["exit_code"], r
+    assert (r["expect_pass"] == "true") == all(v["pass"] for v in s["verdict"]), r
+    for where in ("reference", "plant"):
+        worst = max(e / t for e, t in zip(s["relative_error"][where]["max_abs"], s["tolerance"]))
+        got = float(r["worst_err_over_tol_" + where])
+        assert abs(got - worst) <= 1e-5 * worst, (r["id"], where, got, worst)
+        assert int(r["outside_band_" + where]) == s["samples_outside_band"][where], r
+    assert float(r["tracking.primary_rms_position"]) == float("%.6g" % s["tracking"]["primary_rms_position"]), r
+print("collect: the 24 rows agree with the summaries")
+PY
