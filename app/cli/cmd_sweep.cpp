@@ -174,6 +174,12 @@ void add_parallel(CLI::App& sweep, Commands& c) {
                   "GNU parallel's --sshloginfile: spread the runs over these machines (the folder and duet at the same paths on each)");
   cmd->add_flag("--dry-run", a->dry_run, "Print the parallel command instead of running it");
   cmd->callback([a, &c] {
+    // GNU parallel's forms: N, +N, -N, N% (of the cores)
+    const std::string& j = a->jobs;
+    const std::size_t digits = j.find_first_not_of("0123456789", j[0] == '+' || j[0] == '-' ? 1 : 0);
+    if (j.empty() || (digits != std::string::npos && !(digits + 1 == j.size() && j[digits] == '%')) ||
+        j.find_first_of("0123456789") == std::string::npos)
+      throw InputError("--jobs " + j, "", "expected N, +N, -N or N% (GNU parallel's --jobs)");
     const Plan p = read_plan(a->dir);
     std::vector<std::string> args{"parallel", "--jobs", a->jobs, "--joblog", (p.dir / "parallel.joblog").string(),
                                   "--resume-failed", "--arg-file", (p.dir / "ids.txt").string()};
