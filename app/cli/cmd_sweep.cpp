@@ -14,8 +14,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
-#include <thread>
+#include <sstream>
 
 #include "commands.hpp"
 #include "duet/error.hpp"
@@ -161,6 +162,31 @@ void add_run_one(CLI::App& sweep, Commands& c) {
   });
 }
 
+// GNU parallel's joblog says which jobs succeeded; the summaries say which runs are complete. A
+// job the joblog holds as done whose run is not complete now (its folder removed, a summary lost on
+// a shared file system) would never run again under --resume-failed: the joblog is then set aside
+// (parallel.joblog.old) and parallel starts afresh — run-one skips every complete run.
+void reconcile_joblog(const Plan& p) {
+  const fs::path joblog = p.dir / "parallel.joblog";
+  std::ifstream in(joblog);
+  if (!in) return;
+  std::string line;
+  std::getline(in, line);  // Seq Host Starttime JobRuntime Send Receive Exitval Signal Command
+  for (int n = 0; std::getline(in, line); ++n) {
+    std::vector<std::string> f;
+    std::istringstream cols(line);
+    for (std::string x; std::getline(cols, x, '\t');) f.push_back(x);
+    if (f.size() < 9 || f[6] != "0") continue;
+    const int id = std::atoi(f[0].c_str()) - 1;  // Seq counts the lines of ids.txt from 1
+    if (id < 0 || id >= static_cast<int>(p.runs.size())) continue;
+    if (run_status(p, p.runs[static_cast<std::size_t>(id)]).state == RunState::Complete) continue;
+    in.close();
+    fs::rename(joblog, p.dir / "parallel.joblog.old");
+    std::fprintf(stderr, "duet sweep parallel: run %d is done in the joblog but not complete: joblog set aside\n", id);
+    return;
+  }
+}
+
 void add_parallel(CLI::App& sweep, Commands& c) {
   struct Args {
     std::string dir, sshloginfile, jobs = "100%";
@@ -194,6 +220,7 @@ void add_parallel(CLI::App& sweep, Commands& c) {
       c.exit_code = kExitOk;
       return;
     }
+    reconcile_joblog(p);
     std::fprintf(stderr, "duet sweep parallel: %zu runs to do of %zu\n", not_complete(p).size(), p.runs.size());
     const int code = spawn_wait(args);
     if (code != 0) std::fprintf(stderr, "duet sweep parallel: parallel exited %d\n", code);

@@ -3,6 +3,7 @@
 # that were not complete (interrupted, killed before their summary, never started) and leaves the
 # complete ones untouched; a run-one writes what `duet run` writes (the same log.csv, scenario.yaml);
 # the manifest is the grid product in order; collect's rows agree with the summaries.
+# Runs lost after the sweep (their folders removed) are rerun, alone, through --sshloginfile.
 # usage: sweep_resume.sh DUET SWEEP_FILE OUT_DIR   (SWEEP_FILE: tests/data/sweeps/short_24.yaml)
 set -euo pipefail
 duet=$1 sweep=$2 out=$3
@@ -125,3 +126,16 @@ for r in rows:
     assert float(r["tracking.primary_rms_position"]) == float("%.6g" % s["tracking"]["primary_rms_position"]), r
 print("collect: the 24 rows agree with the summaries")
 PY
+
+# two run folders lost after the sweep finished (the joblog holds them as done): the next resume,
+# through --sshloginfile with this machine alone (':', two at a time), reruns those two and no other
+rm -r "$dir/runs/0002" "$dir/runs/0013"
+echo "2/:" > "$out/machines.txt"
+touch "$out/marker2"
+sleep 0.05
+"$duet" sweep parallel "$dir" --sshloginfile "$out/machines.txt" > "$out/resume2.out" 2>&1 ||
+  { cat "$out/resume2.out"; echo "FAIL: the second resume did not complete the sweep"; exit 1; }
+rerun=$(find "$dir/runs" -name summary.json -newer "$out/marker2" -printf '%h\n' | sort | xargs -n1 basename | tr '\n' ' ')
+[[ "$rerun" == "0002 0013 " ]] || { echo "FAIL: the second resume reran '$rerun', not 0002 0013"; exit 1; }
+[[ -f "$dir/parallel.joblog.old" ]] || { echo "FAIL: the stale joblog was not set aside"; exit 1; }
+echo "lost runs 2 and 13: rerun, alone, through --sshloginfile"
