@@ -172,7 +172,7 @@ void reconcile_joblog(const Plan& p) {
   if (!in) return;
   std::string line;
   std::getline(in, line);  // Seq Host Starttime JobRuntime Send Receive Exitval Signal Command
-  for (int n = 0; std::getline(in, line); ++n) {
+  while (std::getline(in, line)) {
     std::vector<std::string> f;
     std::istringstream cols(line);
     for (std::string x; std::getline(cols, x, '\t');) f.push_back(x);
