@@ -78,6 +78,9 @@ struct CycleRecord {
 
   VectorXd q_ref;    // the IK's reference after the cycle
   VectorXd q_plant;  // the plant's joint positions after the step
+  // rad: the angle of the plant base's z axis from the world's vertical after the step (the wheeled
+  // base tips over when the robot's centre of mass leaves its wheels and casters)
+  double base_tilt = 0.0;
 
   bool has_object = false;
   sim::ObjectFigures object;

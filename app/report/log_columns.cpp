@@ -58,6 +58,7 @@ std::vector<LogColumns> log_columns(const LogLayout& layout) {
                  log.value(static_cast<int>(r.fault));
                  log.value(static_cast<int>(r.reaction));
                }});
+  t.push_back({{"base_tilt"}, [](R r, L log) { log.value(r.base_tilt); }});
   LogColumns tau{{}, [](R r, L log) { log.values(r.tau); }};
   for (const std::string& j : layout.qp_joints) tau.names.push_back("tau_" + j);
   t.push_back(std::move(tau));

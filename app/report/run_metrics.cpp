@@ -165,6 +165,8 @@ const Figure kFigures[] = {
      [](const RunMetrics& m) { return json(std::max(0.0, m.totals().max_q_violation_ref)); }},
     {"joint_limits.max_violation_plant", When::always, true,
      [](const RunMetrics& m) { return json(std::max(0.0, m.totals().max_q_violation_plant)); }},
+    {"base.max_tilt", When::always, true, [](const RunMetrics& m) { return json(m.totals().max_base_tilt); }},
+    {"base.max_tilt_time", When::always, true, [](const RunMetrics& m) { return json(m.totals().max_base_tilt_t); }},
     {"stabilizer.saturated_cycles", When::always, true, [](const RunMetrics& m) { return json(m.totals().saturated_cycles); }},
     {"stabilizer.saturated_cycles_by_joint", When::always, false, saturated_by_joint},
     {"stabilizer.chatter", When::always, true, [](const RunMetrics& m) { return json(chatter(m)); }},
@@ -340,6 +342,7 @@ void RunMetrics::add(const CycleRecord& r) {
   const VectorXd& qh = setup_.q_high;
   m.max_q_violation_ref = std::max({m.max_q_violation_ref, (ql - r.q_ref).maxCoeff(), (r.q_ref - qh).maxCoeff()});
   m.max_q_violation_plant = std::max({m.max_q_violation_plant, (ql - r.q_plant).maxCoeff(), (r.q_plant - qh).maxCoeff()});
+  if (r.base_tilt > m.max_base_tilt) m.max_base_tilt = r.base_tilt, m.max_base_tilt_t = r.t;
   push_monitor_.sample(r.t, (r.X_A.translation() - r.X_ref_A.translation()).norm(),
                        (r.X_B.translation() - r.X_ref_B.translation()).norm());
   ++m.cycles;

@@ -64,6 +64,7 @@ class RunMetrics {
     LogHistogram solve_us, cycle_us;
     double sq_track = 0.0;  // Σ ‖p_A − p_des,A‖²
     double max_q_violation_ref = 0.0, max_q_violation_plant = 0.0;
+    double max_base_tilt = 0.0, max_base_tilt_t = 0.0;  // rad, s: the plant base's largest tilt
     std::int64_t saturated_cycles = 0;             // the stabilizer's torque hit the T-N curve
     std::vector<std::int64_t> saturated_by_joint;  // ... on joint i
     // chatter: Σ (τ_k − 2τ_{k−1} + τ_{k−2})² per joint over `chatter_samples` runs of three

@@ -183,6 +183,7 @@ void ClosedLoop::measure_after_step() {
   // measurements after the step (time t + dt), in the base frame (the controller's W)
   rec_.X_A = robot_.plant.hand_pose_base(sim::Hand::right);
   rec_.X_B = robot_.plant.hand_pose_base(sim::Hand::left);
+  rec_.base_tilt = std::acos(std::clamp(robot_.plant.base_pose().linear()(2, 2), -1.0, 1.0));
   rec_.X_ref_A = ik_.X_ref_primary();
   rec_.X_ref_B = ik_.X_ref_secondary();
   rec_.d_low = ik_.d_low();
