@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "report_writer.hpp"
 #include "run.hpp"
 #include "scenario.hpp"
 #include "view_options.hpp"
@@ -13,7 +14,7 @@ void add_run_commands(Commands& c) {
   struct Args {
     std::string scenario, out;
     std::vector<std::string> sets;
-    bool quiet = false, no_timing = false;
+    bool quiet = false, no_timing = false, report = false;
     RenderSettings render;
   };
   auto args = std::make_shared<Args>();
@@ -31,6 +32,7 @@ void add_run_commands(Commands& c) {
   run->add_flag("--frames", args->render.frames, "Write every frame as frames/frame_NNNNNN.png");
   run->add_option("--fps", args->render.fps, "Frames per second of simulated time")
       ->check(CLI::Range(0.1, 240.0))->capture_default_str();
+  run->add_flag("--report", args->report, "Write report.html in the results folder after the run (duet report)");
   add_view_options(*run, args->render);
   run->callback([args, &c] {
     const Scenario s = load_scenario(args->scenario, args->sets);
@@ -49,6 +51,10 @@ void add_run_commands(Commands& c) {
         if (v.contains("note")) std::fprintf(stderr, "         %s\n", v["note"].get<std::string>().c_str());
       }
       if (!sm["failure"].is_null()) std::fprintf(stderr, "  failure: %s\n", sm["failure"].get<std::string>().c_str());
+    }
+    if (args->report) {
+      const auto page = write_report(r.out_dir);
+      if (!args->quiet) std::fprintf(stderr, "  report: %s\n", page.c_str());
     }
     c.exit_code = r.exit_code;
   });

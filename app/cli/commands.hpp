@@ -27,5 +27,6 @@ void add_model_commands(Commands& c);         // duet model check; duet bench rb
 void add_bench_render_commands(Commands& c);  // duet bench render
 void add_bench_cycle_commands(Commands& c);   // duet bench cycle
 void add_compare_commands(Commands& c);       // duet compare
+void add_report_commands(Commands& c);        // duet report
 
 }  // namespace duet::app

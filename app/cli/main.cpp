@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   add_bench_render_commands(commands);
   add_bench_cycle_commands(commands);
   add_compare_commands(commands);
+  add_report_commands(commands);
 
   try {
     root.parse(argc, argv);
