@@ -12,7 +12,8 @@ set(DUET_TEST_LINK_qp duet_core duet_schema)  # qp_file.hpp, the problem files
 set(DUET_TEST_LINK_rbd duet_core)
 set(DUET_TEST_LINK_e2 duet_sim)
 set(DUET_TEST_LINK_render duet_sim)
-set(DUET_TEST_WITHOUT_MUJOCO core ik qp rbd)
+set(DUET_TEST_LINK_report duet_report)
+set(DUET_TEST_WITHOUT_MUJOCO core ik qp rbd report)
 # the areas whose tests run the duet program (DUET_BINARY)
 set(DUET_TEST_RUNS_DUET scenario)
 
@@ -64,4 +65,5 @@ set_tests_properties(layers.without_mujoco_stops_a_mujoco_include PROPERTIES
 # scenario regression tests and command-line tests (tests/cli.cmake), E2 force variants (tests/e2.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/e2.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/browser.cmake)  # report.html in headless chromium
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz.cmake)  # libFuzzer targets, with -DDUET_FUZZ=ON only

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# report_test.sh DUET SOURCE_DIR OUT_DIR: runs E1 (12 s of its 103, for cost), E2 tension (whole) and a two-method comparison (reach, whole: 12 s), each with duet's report, then opens every
+# page in headless chromium (check_report.js): verdicts against summary.json, charts drawn, video
+# plays and seeks from a click on a chart, links resolve, no console error, screenshots not blank.
+set -euo pipefail
+duet=$1 src=$2 out=$3
+here=$src/tests/browser
+chromium=${DUET_CHROMIUM:-/usr/bin/chromium}
+[[ -x $chromium ]] || { echo "FAIL: no $chromium (scripts/setup installs Debian's chromium)"; exit 1; }
+if [[ ! -d $here/node_modules/puppeteer-core ]]; then
+  (cd "$here" && npm ci --no-audit --no-fund)
+fi
+rm -rf "$out"
+mkdir -p "$out"
+cd "$src"
+# a run whose expect: lines fail (exit 1) still has a report; only 0 and 1 are runs that finished
+run() { "$duet" run "$@" --quiet --report || (($? == 1)); }
+run scenarios/e1_tracking_constrained.yaml --out "$out/e1" --set duration=12 --video --fps 10
+run scenarios/e2_tension_constrained.yaml --out "$out/e2" --video --fps 10
+"$duet" compare scenarios/compare/reach.yaml --methods constrained,weighted --jobs 2 --out "$out/compare"
+"$duet" report "$out/compare"
+"$duet" report "$out" --out "$out/index.html"
+node "$here/check_report.js" --chromium "$chromium" --out "$out/screenshots" \
+  run:e1:"$out/e1" run:e2:"$out/e2" run:compare_reach_weighted:"$out/compare/runs/reach/weighted" \
+  collection:comparison:"$out/compare/report.html":2 collection:index:"$out/index.html":3
