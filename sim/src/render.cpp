@@ -171,6 +171,16 @@ void Renderer::add_ghost(const mjModel* m, const mjData* d, const Overlay& overl
   mj_kinematics(m, ghost_data_);
   const int first = scene_.ngeom;
   mjv_addGeoms(m, ghost_data_, &option_, &perturb_, mjCAT_DYNAMIC, &scene_);
+  // Where the ghost coincides with the model (reference and plant agree) their surfaces have the
+  // same depth give or take rounding, and the depth test picks one or the other pixel by pixel, a
+  // pattern that changes every frame. Each ghost geom is scaled about the eye by s < 1: its image
+  // is the same (a perspective projection from the eye does not see the scaling), its depth
+  // s times the model's, so it is drawn over the model wherever they coincide. [NUMERIC] 1 − s =
+  // 2e-3: 5 mm at 2.5 m, some 300 times the 24-bit depth buffer's step there (znear 1 % of the
+  // model's extent), and a fraction of a pixel of size change for meshes, whose size is not scaled.
+  constexpr mjtNum s = 1.0 - 2e-3;
+  mjtNum eye[3];
+  for (int k = 0; k < 3; ++k) eye[k] = 0.5 * (scene_.camera[0].pos[k] + scene_.camera[1].pos[k]);
   for (int i = first; i < scene_.ngeom; ++i) {
     mjvGeom& g = scene_.geoms[i];
     std::copy(overlay.ghost_rgba.begin(), overlay.ghost_rgba.end(), g.rgba);
@@ -178,6 +188,9 @@ void Renderer::add_ghost(const mjModel* m, const mjData* d, const Overlay& overl
     g.objid = -1;
     g.category = mjCAT_DECOR;
     g.texid = -1;
+    for (int k = 0; k < 3; ++k) g.pos[k] = static_cast<float>(eye[k] + s * (g.pos[k] - eye[k]));
+    if (g.type != mjGEOM_MESH)
+      for (float& x : g.size) x = static_cast<float>(s * x);
   }
   take_mujoco_warnings();  // a full geom buffer (mjWARN_VGEOMFULL) only loses ghost geoms
 }

@@ -160,6 +160,48 @@ TEST_F(RenderTest, GhostShowsTheReferenceConfigurationTranslucent) {
   EXPECT_TRUE(is_red(pixel_at(frame, box_uv)));
 }
 
+TEST_F(RenderTest, GhostWhereItCoincidesWithTheModelDoesNotZFight) {
+  // the ghost at the model's own pose give or take a few µrad (reference and plant agreeing): the
+  // coinciding translucent and opaque surfaces must not fight for the depth test, which shows as a
+  // pattern of ghost and model pixels that changes from one frame to the next
+  Renderer renderer(m(), {.width = 320, .height = 240, .camera = CameraView::named("front")});
+  Overlay overlay;
+  overlay.ghost_rgba = {0.0f, 1.0f, 0.0f, 0.5f};
+  const int hinge = m()->jnt_qposadr[mj_name2id(m(), mjOBJ_JOINT, "hinge")];
+  std::vector<std::vector<std::uint8_t>> frames;
+  for (const double dq : {-2e-6, 0.0, 3e-6}) {
+    overlay.ghost_qpos.assign(d()->qpos, d()->qpos + m()->nq);
+    overlay.ghost_qpos[static_cast<std::size_t>(hinge)] += dq;
+    frames.push_back(renderer.render(m(), d(), overlay).rgb);
+  }
+  save_for_inspection(renderer.render(m(), d(), overlay), "render_ghost_coinciding.png");
+  const Frame& plain = renderer.render(m(), d());
+  // z-fighting flips pixels between the model's colour and the ghost's over it (tens of levels);
+  // a few µrad only move the shading by a level or two
+  int flipped = 0, model = 0, tinted = 0;
+  for (std::size_t i = 0; i < frames[0].size(); i += 3) {
+    for (int c = 0; c < 3; ++c) {
+      const int a = frames[0][i + c], b = frames[1][i + c], e = frames[2][i + c];
+      if (std::abs(a - b) > 8 || std::abs(b - e) > 8) {
+        ++flipped;
+        break;
+      }
+    }
+    // a pixel of the red box or the blue arm: the ghost's green over it
+    const int r = plain.rgb[i], g = plain.rgb[i + 1], b = plain.rgb[i + 2];
+    if ((r > g + 60 && r > b + 60) || (b > r + 60 && b > g + 60)) {
+      ++model;
+      tinted += frames[1][i + 1] > g + 20;
+    }
+  }
+  EXPECT_EQ(flipped, 0) << "pixels that flip between three frames of a ghost a few µrad apart";
+  EXPECT_GT(model, 1000);
+  EXPECT_GE(tinted, model * 99 / 100) << "of " << model << " pixels of the model, the ghost is over " << tinted;
+  const auto box_uv = project(m(), d(), mj_name2id(m(), mjOBJ_CAMERA, "front"), Vector3d(0, 0, 0.15), 320, 240);
+  const std::uint8_t* p = frames[1].data() + 3 * (std::size_t(box_uv[1]) * 320 + std::size_t(box_uv[0]));
+  EXPECT_GT(int(p[1]), 60) << "the box under the ghost: green mixed in";
+}
+
 TEST_F(RenderTest, FreeCameraLooksAtItsTarget) {
   // from straight above (elevation -90°) at the box: the picture's centre is the box's red top
   Renderer renderer(m(), {.width = 160, .height = 120, .camera = CameraView::free({0, 0, 0.3}, 2.0, 90.0, -89.0)});
