@@ -7,7 +7,8 @@
 add_test(NAME report.browser
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_test.sh $<TARGET_FILE:duet> ${CMAKE_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR}/report-browser)
-set_tests_properties(report.browser PROPERTIES LABELS "report" TIMEOUT 900)
+# slow: three simulations (about a minute in Release); the sanitizer stage skips it
+set_tests_properties(report.browser PROPERTIES LABELS "report;slow" TIMEOUT 900)
 
 # report.e1_full_size: the report of the full 103 s E1 run (scenario.e1_tracking_constrained's
 # folder) is under 5 MB without its video (deterministic: the decimation keeps 2 rows per pixel

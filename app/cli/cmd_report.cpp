@@ -24,24 +24,25 @@ void write_file(const fs::path& out, const std::string& text) {
   if (!f) throw RuntimeFailure("cannot write " + out.string());
 }
 
-// τ_max of the QP joints from the run's robot model (scenario.yaml names it); empty when the model
-// cannot be read (the report then draws torques in N·m)
-std::map<std::string, double> tau_max_of(const fs::path& run_dir) {
-  std::map<std::string, double> tau_max;
+// what the run's scenario and robot model say that its log does not: τ_max of the QP joints (the
+// URDF the resolved scenario.yaml names) and the phases with the bimanual task. Left empty when the
+// scenario cannot be read (the report then draws torques in N·m and the band in every phase).
+void model_facts(const fs::path& run_dir, RunReportOptions& o) {
   try {
     const Scenario s = load_scenario((run_dir / "scenario.yaml").string());
+    bool bimanual = s.ik.bimanual;
+    for (const PhaseSpec& ph : s.phases) o.bimanual_by_phase.push_back(bimanual = ph.bimanual.value_or(bimanual));
     const RobotModel model = RobotModel::from_urdf(data_path(s.urdf).string(), qp_joint_names());
-    for (int i = 0; i < model.nv(); ++i) tau_max[model.joint_names()[static_cast<std::size_t>(i)]] = model.tau_max()[i];
+    for (int i = 0; i < model.nv(); ++i) o.tau_max[model.joint_names()[static_cast<std::size_t>(i)]] = model.tau_max()[i];
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "duet report: %s: torques in N·m, not scaled by τ_max (%s)\n", run_dir.c_str(), e.what());
+    std::fprintf(stderr, "duet report: %s: torques in N·m, the band in every phase (%s)\n", run_dir.c_str(), e.what());
   }
-  return tau_max;
 }
 
 fs::path write_run_report(const fs::path& dir, const fs::path& out) {
   RunReportOptions o;
   o.out = out;
-  o.tau_max = tau_max_of(dir);
+  model_facts(dir, o);
   write_file(out, run_report_html(dir, o));
   return out;
 }

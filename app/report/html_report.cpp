@@ -55,15 +55,23 @@ std::vector<double> distance_mm(const LogTable& log, const std::string& a, const
   return d;
 }
 
-// the relative error per axis as a fraction of its tolerance (the band is ±1)
-Chart band_chart(const LogTable& log, const json& summary, const std::string& where, SeriesSet& s) {
+// the relative error per axis as a fraction of its tolerance (the band is ±1), blank in the phases
+// without the bimanual task (no band: the summary's figures leave them out too)
+Chart band_chart(const LogTable& log, const json& summary, const std::vector<bool>& bimanual, const std::string& where,
+                 SeriesSet& s) {
+  const std::vector<double> phase = column(log, "phase");
   const std::string prefix = where == "reference" ? "err_ref" : "err_plant";
   Chart c{"band_" + where, "Relative error at the " + where + " / tolerance (band: ±1)", "d − d* over Δd", {}, {}, {-1, 1}, {}};
   const json& tol = summary["tolerance"];  // m, m, m, deg, deg, deg
   for (int a = 0; a < 6; ++a) {
     std::vector<double> e = column(log, prefix + "_" + kAxes[a]);
     const double t = tol[static_cast<std::size_t>(a)].get<double>() * (a < 3 ? 1.0 : kDeg2Rad);
-    for (double& x : e) x /= t;
+    for (std::size_t i = 0; i < e.size(); ++i) {
+      const double p = phase[i];
+      const bool on = bimanual.empty() || !(p >= 0 && p < static_cast<double>(bimanual.size())) ||
+                      bimanual[static_cast<std::size_t>(p)];
+      e[i] = on ? e[i] / t : std::nan("");
+    }
     c.labels.push_back(kAxes[a]);
     c.series.push_back(s.add(std::move(e)));
   }
@@ -126,7 +134,8 @@ Chart qp_chart(const LogTable& log, SeriesSet& s) {
 }
 
 std::vector<Chart> charts_of(const LogTable& log, const json& summary, const RunReportOptions& o, SeriesSet& s) {
-  std::vector<Chart> charts{band_chart(log, summary, "reference", s), band_chart(log, summary, "plant", s),
+  std::vector<Chart> charts{band_chart(log, summary, o.bimanual_by_phase, "reference", s),
+                            band_chart(log, summary, o.bimanual_by_phase, "plant", s),
                             tracking_chart(log, s), torque_chart(log, o.tau_max, s), qp_chart(log, s)};
   if (log.find("obj_force") >= 0) {
     Chart c{"object", "Object force: measured against commanded", "N", {"measured", "raw"}, {}, {}, {}};
@@ -145,7 +154,7 @@ std::vector<Chart> charts_of(const LogTable& log, const json& summary, const Run
 }
 
 std::vector<std::string> wanted_columns(const std::vector<std::string>& header) {
-  std::vector<std::string> w{"t", "qp_solve_us", "cycle_us", "qp_iterations", "outcome", "obj_force", "obj_force_raw",
+  std::vector<std::string> w{"t", "phase", "qp_solve_us", "cycle_us", "qp_iterations", "outcome", "obj_force", "obj_force_raw",
                              "sc_d_ref", "sc_d_plant"};
   for (const char* p : {"err_ref", "err_plant"})
     for (const char* a : kAxes) w.push_back(std::string(p) + "_" + a);
