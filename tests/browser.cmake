@@ -3,7 +3,8 @@
 #
 # report.browser: the reports of a shortened E1 run (12 s of 103: the approach and the start of the
 # sine, for cost), an E2 tension run (whole, 16 s) and a two-method comparison (reach, whole: 12 s),
-# and the index of the three; screenshots in build/report-browser/screenshots/.
+# a sweep folder made of two of them, and the index of all; screenshots in
+# build/report-browser/screenshots/.
 add_test(NAME report.browser
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_test.sh $<TARGET_FILE:duet> ${CMAKE_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR}/report-browser)
@@ -18,3 +19,8 @@ add_test(NAME report.e1_full_size
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_size.sh $<TARGET_FILE:duet>
                  ${CMAKE_BINARY_DIR}/scenario-runs/e1_tracking_constrained 5000000)
 set_tests_properties(report.e1_full_size PROPERTIES LABELS "report;slow" FIXTURES_REQUIRED e1_full_run TIMEOUT 300)
+
+# a folder that is not there: bad input, exit 2
+add_test(NAME report.bad_folder
+         COMMAND sh -c "\"$0\" report \"$1\"; test $? -eq 2" $<TARGET_FILE:duet> ${CMAKE_BINARY_DIR}/no-such-run)
+set_tests_properties(report.bad_folder PROPERTIES LABELS "report")

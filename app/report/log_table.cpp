@@ -79,6 +79,12 @@ LogTable read_log(const std::string& path, const std::vector<std::string>& wante
       if (comma == end) break;
       p = comma + 1;
     }
+    // the last line of a log whose run was killed may be cut short: left out
+    if (c < table.header.size() && in.eof()) {
+      for (std::size_t k = 0; k < slot.size(); ++k)
+        if (slot[k] >= 0 && k < c) table.values[static_cast<std::size_t>(slot[k])].pop_back();
+      break;
+    }
     if (c != table.header.size())
       throw InputError(path + ":" + std::to_string(line_no), "",
                        "a row of " + std::to_string(c) + " cells under a header of " +

@@ -26,8 +26,9 @@ struct LogTable {
 };
 
 // Reads the columns of `path` that `wanted` names (those the header lacks are left out of the
-// table; `header` lists what the file has). Throws InputError naming the file and line for a
-// missing file or a row with another number of cells than the header.
+// table; `header` lists what the file has). A last line without its newline and short of cells
+// (a run killed while writing it) is left out. Throws InputError naming the file and line for a
+// missing file or another row with another number of cells than the header.
 LogTable read_log(const std::string& path, const std::vector<std::string>& wanted);
 
 // The header of `path` alone.

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# report_test.sh DUET SOURCE_DIR OUT_DIR: runs E1 (12 s of its 103, for cost), E2 tension (whole) and a two-method comparison (reach, whole: 12 s), each with duet's report, then opens every
+# report_test.sh DUET SOURCE_DIR OUT_DIR: runs E1 (12 s of its 103, for cost), E2 tension (whole) and a
+# two-method comparison (reach, whole: 12 s), each with duet's report, a sweep folder of two of
+# them, and the index of all; then opens every
 # page in headless chromium (check_report.js): verdicts against summary.json, charts drawn, video
 # plays and seeks from a click on a chart, links resolve, no console error, screenshots not blank.
 set -euo pipefail
@@ -19,7 +21,20 @@ run scenarios/e1_tracking_constrained.yaml --out "$out/e1" --set duration=12 --v
 run scenarios/e2_tension_constrained.yaml --out "$out/e2" --video --fps 10
 "$duet" compare scenarios/compare/reach.yaml --methods constrained,weighted --jobs 2 --out "$out/compare"
 "$duet" report "$out/compare"
+# a sweep folder as `duet sweep collect` leaves it: sweep.json's rows name their run's folder, by a
+# field or through the manifest runs.jsonl (the two runs above stand in for the sweep's)
+mkdir -p "$out/sweep/runs"
+ln -s ../../e1 "$out/sweep/runs/0"
+ln -s ../../e2 "$out/sweep/runs/1"
+cat > "$out/sweep/sweep.json" <<'JSON'
+{"columns": ["id", "scenario", "pass"],
+ "runs": [{"id": 0, "dir": "runs/0", "scenario": "e1_tracking_constrained", "pass": true},
+          {"id": 1, "scenario": "e2_tension_constrained", "pass": true}]}
+JSON
+echo '{"id": 1, "out": "runs/1"}' > "$out/sweep/runs.jsonl"
+"$duet" report "$out/sweep"
 "$duet" report "$out" --out "$out/index.html"
 node "$here/check_report.js" --chromium "$chromium" --out "$out/screenshots" \
   run:e1:"$out/e1" run:e2:"$out/e2" run:compare_reach_weighted:"$out/compare/runs/reach/weighted" \
-  collection:comparison:"$out/compare/report.html":2 collection:index:"$out/index.html":3
+  collection:comparison:"$out/compare/report.html":2 collection:sweep:"$out/sweep/report.html":2 \
+  collection:index:"$out/index.html":4

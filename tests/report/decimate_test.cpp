@@ -94,6 +94,11 @@ TEST(LogTable, ReadsTheColumnsAskedAndNamesABadRow) {
   EXPECT_TRUE(std::isnan(log.values[0][0]));
   EXPECT_EQ(log.values[0][1], 3.0);
   EXPECT_EQ(log.values[1][1], 0.002);
+  std::ofstream(file) << "t,a\n0.001,1\n0.002,4\n0.0";  // a run killed while writing its last row
+  const LogTable cut = read_log(file, {"a", "t"});
+  EXPECT_EQ(cut.rows, 2u);
+  EXPECT_EQ(cut.values[0], (std::vector<double>{1, 4}));
+  EXPECT_EQ(cut.values[1].size(), 2u);
   std::ofstream(file) << "t,a\n0.001,1\n0.002\n";
   try {
     read_log(file, {"t"});
