@@ -20,7 +20,7 @@ const char* const kAxes[6] = {"x", "y", "z", "rx", "ry", "rz"};
 json sweep_rows(const fs::path& dir) {
   const json s = html::read_json(dir / "sweep.json");
   if (s.is_discarded()) throw InputError((dir / "sweep.json").string(), "", "cannot read the sweep's table");
-  const json rows = s.is_array() ? s : s.value("runs", json::array());
+  const json rows = s.is_array() ? s : s.contains("rows") ? s["rows"] : s.value("runs", json::array());
   if (!rows.is_array()) throw InputError((dir / "sweep.json").string(), "runs", "not a list of rows");
   return rows;
 }
@@ -122,6 +122,61 @@ std::string comparison_map(const json& rows, const std::vector<fs::path>& runs, 
   return t + "</tbody></table>\n";
 }
 
+// the labels of a sweep axis, in sweep.json's order (its "axes"), else in the rows' order
+std::vector<std::string> axis_labels(const json& sweep, const json& rows, const std::string& axis) {
+  std::vector<std::string> labels;
+  for (const json& a : sweep.value("axes", json::array()))
+    if (a.is_object() && a.value("name", "") == axis)
+      for (const json& l : a.value("labels", json::array())) labels.push_back(html::value_text(l));
+  for (const json& r : rows) {
+    const std::string l = html::value_text(r.value(axis, json()));
+    if (std::find(labels.begin(), labels.end(), l) == labels.end()) labels.push_back(l);
+  }
+  return labels;
+}
+
+// sweep.json's "map" {x, y}: y × x, in each cell the worst `figure` over the rows there (other axes,
+// e.g. seeds), linking to that row's run (green below 1: inside the band, red above)
+std::string sweep_map(const json& sweep, const json& rows, const std::vector<fs::path>& runs, const fs::path& out,
+                      const std::string& figure) {
+  const json map = sweep.is_object() ? sweep.value("map", json()) : json();
+  if (!map.is_object() || !map.contains("x") || !map.contains("y")) return {};
+  const std::string x = map["x"].get<std::string>(), y = map["y"].get<std::string>();
+  const std::vector<std::string> xs = axis_labels(sweep, rows, x), ys = axis_labels(sweep, rows, y);
+  std::string t = "<table class=\"map\"><caption>" + html::escape(figure) + ": the worst over the runs of each cell (" +
+                  html::escape(y) + " × " + html::escape(x) + "; below 1: inside the band)</caption><thead><tr><th>" +
+                  html::escape(y) + " \\ " + html::escape(x) + "</th>";
+  for (const std::string& l : xs) t += "<th>" + html::escape(l) + "</th>";
+  t += "</tr></thead><tbody>\n";
+  for (const std::string& ly : ys) {
+    t += "<tr><th>" + html::escape(ly) + "</th>";
+    for (const std::string& lx : xs) {
+      double worst = -1.0;
+      std::size_t at = rows.size();
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        const json v = rows[i].value(figure, json());
+        if (html::value_text(rows[i].value(x, json())) != lx || html::value_text(rows[i].value(y, json())) != ly ||
+            !v.is_number() || v.get<double>() <= worst)
+          continue;
+        worst = v.get<double>();
+        at = i;
+      }
+      if (at == rows.size()) {
+        t += "<td>—</td>";
+        continue;
+      }
+      const std::string text = html::number(worst, 3);
+      t += std::string("<td class=\"") + (worst < 1.0 ? "inside" : "outside") + "\">" +
+           (at < runs.size() && !runs[at].empty()
+                ? "<a href=\"" + html::escape(html::relative_url(runs[at] / "report.html", out)) + "\">" + text + "</a>"
+                : text) +
+           "</td>";
+    }
+    t += "</tr>\n";
+  }
+  return t + "</tbody></table>\n";
+}
+
 const char* kind_name(ReportKind k) {
   switch (k) {
     case ReportKind::run: return "run";
@@ -187,7 +242,8 @@ std::string sweep_report_html(const fs::path& dir, const fs::path& out) {
   const std::vector<fs::path> runs = collection_runs(dir, ReportKind::sweep);
   std::string b = "<header class=\"top\"><h1>Sweep: " + html::escape(dir.filename().string()) +
                   "</h1><span class=\"facts\">" + std::to_string(rows.size()) + " runs</span></header>\n<main>\n"
-                  "<section id=\"maps\"><h2>Maps</h2>\n" + html::png_figures(dir) +
+                  "<section id=\"maps\"><h2>Maps</h2>\n" + sweep_map(s, rows, runs, out, "worst_err_over_tol_reference") +
+                  sweep_map(s, rows, runs, out, "worst_err_over_tol_plant") + html::png_figures(dir) +
                   "</section>\n<section id=\"table\"><h2>Runs</h2>\n" + row_table(columns, rows, runs, out) +
                   "</section>\n</main>\n";
   return html::page("Sweep — duet report", b, "{\"kind\":\"sweep\"}");

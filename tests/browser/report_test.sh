@@ -27,9 +27,14 @@ mkdir -p "$out/sweep/runs"
 ln -s ../../e1 "$out/sweep/runs/0"
 ln -s ../../e2 "$out/sweep/runs/1"
 cat > "$out/sweep/sweep.json" <<'JSON'
-{"columns": ["id", "scenario", "pass"],
- "runs": [{"id": 0, "dir": "runs/0", "scenario": "e1_tracking_constrained", "pass": true},
-          {"id": 1, "scenario": "e2_tension_constrained", "pass": true}]}
+{"name": "two", "columns": ["id", "scenario", "method", "expect_pass", "worst_err_over_tol_reference", "out"],
+ "axes": [{"name": "scenario", "labels": ["e1_tracking_constrained", "e2_tension_constrained"]},
+          {"name": "method", "labels": ["constrained"]}],
+ "map": {"x": "method", "y": "scenario"},
+ "rows": [{"id": 0, "out": "runs/0", "scenario": "e1_tracking_constrained", "method": "constrained",
+           "expect_pass": true, "worst_err_over_tol_reference": 0.5},
+          {"id": 1, "scenario": "e2_tension_constrained", "method": "constrained",
+           "expect_pass": true, "worst_err_over_tol_reference": 0.99}]}
 JSON
 echo '{"id": 1, "out": "runs/1"}' > "$out/sweep/runs.jsonl"
 "$duet" report "$out/sweep"
