@@ -52,11 +52,17 @@ void add_run_commands(Commands& c) {
       }
       if (!sm["failure"].is_null()) std::fprintf(stderr, "  failure: %s\n", sm["failure"].get<std::string>().c_str());
     }
-    if (args->report) {
-      const auto page = write_report(r.out_dir);
-      if (!args->quiet) std::fprintf(stderr, "  report: %s\n", page.c_str());
-    }
     c.exit_code = r.exit_code;
+    if (args->report) {
+      // the run's outputs are written: a report that cannot be is a run-time failure of its own
+      try {
+        const auto page = write_report(r.out_dir);
+        if (!args->quiet) std::fprintf(stderr, "  report: %s\n", page.c_str());
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "duet: report: %s\n", e.what());
+        c.exit_code = kExitRuntimeFailure;
+      }
+    }
   });
 }
 
