@@ -39,9 +39,10 @@ void model_facts(const fs::path& run_dir, RunReportOptions& o) {
   }
 }
 
-fs::path write_run_report(const fs::path& dir, const fs::path& out) {
+fs::path write_run_report(const fs::path& dir, const fs::path& out, std::uintmax_t embed_video_max) {
   RunReportOptions o;
   o.out = out;
+  o.embed_video_max = embed_video_max;
   model_facts(dir, o);
   write_file(out, run_report_html(dir, o));
   return out;
@@ -63,15 +64,15 @@ void find_entries(const fs::path& dir, int depth, std::vector<IndexEntry>& entri
 
 }  // namespace
 
-fs::path write_report(const fs::path& dir, const fs::path& out_arg) {
+fs::path write_report(const fs::path& dir, const fs::path& out_arg, std::uintmax_t embed_video_max) {
   const ReportKind kind = report_kind(dir);
   const fs::path out = !out_arg.empty() ? out_arg : dir / (kind == ReportKind::index ? "index.html" : "report.html");
   switch (kind) {
-    case ReportKind::run: return write_run_report(dir, out);
+    case ReportKind::run: return write_run_report(dir, out, embed_video_max);
     case ReportKind::comparison:
     case ReportKind::sweep: {
       for (const fs::path& run : collection_runs(dir, kind))
-        if (!run.empty() && fs::exists(run / "summary.json")) write_run_report(run, run / "report.html");
+        if (!run.empty() && fs::exists(run / "summary.json")) write_run_report(run, run / "report.html", embed_video_max);
       write_file(out, kind == ReportKind::comparison ? comparison_report_html(dir, out) : sweep_report_html(dir, out));
       return out;
     }
@@ -79,7 +80,7 @@ fs::path write_report(const fs::path& dir, const fs::path& out_arg) {
       std::vector<IndexEntry> entries;
       find_entries(dir, 2, entries);
       if (entries.empty()) throw InputError(dir.string(), "", "no run, comparison or sweep in this folder");
-      for (const IndexEntry& e : entries) write_report(e.dir, e.report);
+      for (const IndexEntry& e : entries) write_report(e.dir, e.report, embed_video_max);
       write_file(out, index_html(dir, entries, out));
       return out;
     }
@@ -90,6 +91,7 @@ fs::path write_report(const fs::path& dir, const fs::path& out_arg) {
 void add_report_commands(Commands& c) {
   struct Args {
     std::string dir, out;
+    std::uintmax_t embed_video_max = 1 << 20;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = c.root.add_subcommand(
@@ -98,8 +100,12 @@ void add_report_commands(Commands& c) {
   cmd->add_option("dir", args->dir, "A run folder, a duet compare folder, a sweep folder, or a folder holding them")
       ->required();
   cmd->add_option("--out", args->out, "The page (default DIR/report.html; DIR/index.html for a folder of results)");
+  cmd->add_option("--embed-video-max", args->embed_video_max,
+                  "A run's video.mp4 up to this many bytes is embedded in the page; a larger one is referenced "
+                  "beside it")
+      ->capture_default_str();
   cmd->callback([args, &c] {
-    const fs::path page = write_report(args->dir, args->out);
+    const fs::path page = write_report(args->dir, args->out, args->embed_video_max);
     std::fprintf(stderr, "duet report: %s\n", page.c_str());
     c.exit_code = kExitOk;
   });

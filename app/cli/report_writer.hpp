@@ -1,6 +1,7 @@
 #pragma once
 // Writing report.html (app/report/html_report.hpp) for `duet report` and `duet run --report`.
 
+#include <cstdint>
 #include <filesystem>
 
 namespace duet::app {
@@ -10,6 +11,8 @@ namespace duet::app {
 // sweep's runs get their own report.html first, and so does every report an index links. Returns
 // the page written. Throws InputError for a folder that cannot be read, RuntimeFailure when a page
 // cannot be written.
-std::filesystem::path write_report(const std::filesystem::path& dir, const std::filesystem::path& out = {});
+// A run's video is embedded in its page when it is at most `embed_video_max` bytes, else referenced.
+std::filesystem::path write_report(const std::filesystem::path& dir, const std::filesystem::path& out = {},
+                                   std::uintmax_t embed_video_max = 1 << 20);
 
 }  // namespace duet::app

@@ -111,6 +111,8 @@ async function videoChecks(page, name, dir) {
   const runHasVideo = fs.existsSync(path.join(dir, 'video.mp4'));
   check(!!hasVideo === runHasVideo, `${name}: the page ${hasVideo ? 'has' : 'has no'} video, the run ${runHasVideo ? 'has' : 'has none'}`);
   if (!hasVideo) return;
+  const src = await page.$eval('#video', v => v.getAttribute('src'));
+  console.log(`info  ${name}: the video is ${src.startsWith('data:') ? 'embedded' : 'referenced: ' + src}`);
   const played = await page.evaluate(async () => {
     const v = document.getElementById('video');
     if (v.readyState < 2) await new Promise(r => v.addEventListener('loadeddata', r, { once: true }));

@@ -39,6 +39,9 @@ JSON
 echo '{"id": 1, "out": "runs/1"}' > "$out/sweep/runs.jsonl"
 "$duet" report "$out/sweep"
 "$duet" report "$out" --out "$out/index.html"
+# E1's small video is embedded in its page; E2's is referenced beside it, the path a video over
+# 1 MiB takes (after the index, which writes every page again)
+"$duet" report "$out/e2" --embed-video-max 0
 node "$here/check_report.js" --chromium "$chromium" --out "$out/screenshots" \
   run:e1:"$out/e1" run:e2:"$out/e2" run:compare_reach_weighted:"$out/compare/runs/reach/weighted" \
   collection:comparison:"$out/compare/report.html":2 collection:sweep:"$out/sweep/report.html":2 \
