@@ -177,6 +177,9 @@ std::string sweep_map(const json& sweep, const json& rows, const std::vector<fs:
   return t + "</tbody></table>\n";
 }
 
+// the folder's own name, also for "results/" or "."
+std::string folder_name(const fs::path& dir) { return fs::weakly_canonical(fs::absolute(dir)).filename().string(); }
+
 const char* kind_name(ReportKind k) {
   switch (k) {
     case ReportKind::run: return "run";
@@ -218,7 +221,7 @@ std::string comparison_report_html(const fs::path& dir, const fs::path& out) {
   const json rows = c.value("runs", json::array());
   const std::vector<std::string> columns = c.value("columns", std::vector<std::string>{});
   const std::vector<fs::path> runs = collection_runs(dir, ReportKind::comparison);
-  std::string b = "<header class=\"top\"><h1>Comparison: " + html::escape(dir.filename().string()) +
+  std::string b = "<header class=\"top\"><h1>Comparison: " + html::escape(folder_name(dir)) +
                   "</h1><span class=\"facts\">" + std::to_string(rows.size()) + " runs</span></header>\n<main>\n"
                   "<section id=\"maps\"><h2>Maps</h2>\n" +
                   comparison_map(rows, runs, out, "reference") + comparison_map(rows, runs, out, "plant") +
@@ -240,7 +243,7 @@ std::string sweep_report_html(const fs::path& dir, const fs::path& out) {
         if (!v.is_structured() && std::find(columns.begin(), columns.end(), k) == columns.end()) columns.push_back(k);
   }
   const std::vector<fs::path> runs = collection_runs(dir, ReportKind::sweep);
-  std::string b = "<header class=\"top\"><h1>Sweep: " + html::escape(dir.filename().string()) +
+  std::string b = "<header class=\"top\"><h1>Sweep: " + html::escape(folder_name(dir)) +
                   "</h1><span class=\"facts\">" + std::to_string(rows.size()) + " runs</span></header>\n<main>\n"
                   "<section id=\"maps\"><h2>Maps</h2>\n" + sweep_map(s, rows, runs, out, "worst_err_over_tol_reference") +
                   sweep_map(s, rows, runs, out, "worst_err_over_tol_plant") + html::png_figures(dir) +
@@ -267,7 +270,7 @@ std::string index_html(const fs::path& dir, const std::vector<IndexEntry>& entri
          "</td><td>" + html::escape(scenario) + "</td></tr>\n";
   }
   t += "</tbody></table>\n";
-  const std::string b = "<header class=\"top\"><h1>Results: " + html::escape(fs::absolute(dir).filename().string()) +
+  const std::string b = "<header class=\"top\"><h1>Results: " + html::escape(folder_name(dir)) +
                         "</h1><span class=\"facts\">" + std::to_string(entries.size()) +
                         " reports</span></header>\n<main><section id=\"table\">" + t + "</section>\n" +
                         "<section id=\"maps\">" + html::png_figures(dir) + "</section></main>\n";
