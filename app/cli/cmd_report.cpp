@@ -24,16 +24,22 @@ void write_file(const fs::path& out, const std::string& text) {
   if (!f) throw RuntimeFailure("cannot write " + out.string());
 }
 
-// what the run's scenario and robot model say that its log does not: τ_max of the QP joints (the
-// URDF the resolved scenario.yaml names) and the phases with the bimanual task. Left empty when the
-// scenario cannot be read (the report then draws torques in N·m and the band in every phase).
+// what the run's scenario and robot model say that its log does not: τ_max and q̇_max of the QP
+// joints (the URDF the resolved scenario.yaml names), the T-N knee (ik.torque_speed.knee) and the
+// phases with the bimanual task. Left empty when the scenario cannot be read (the report then draws
+// torques in N·m and the band in every phase).
 void model_facts(const fs::path& run_dir, RunReportOptions& o) {
   try {
     const Scenario s = load_scenario((run_dir / "scenario.yaml").string());
     bool bimanual = s.ik.bimanual;
     for (const PhaseSpec& ph : s.phases) o.bimanual_by_phase.push_back(bimanual = ph.bimanual.value_or(bimanual));
     const RobotModel model = RobotModel::from_urdf(data_path(s.urdf).string(), qp_joint_names());
-    for (int i = 0; i < model.nv(); ++i) o.tau_max[model.joint_names()[static_cast<std::size_t>(i)]] = model.tau_max()[i];
+    for (int i = 0; i < model.nv(); ++i) {
+      const std::string& j = model.joint_names()[static_cast<std::size_t>(i)];
+      o.tau_max[j] = model.tau_max()[i];
+      o.qd_max[j] = model.qd_max()[i];
+    }
+    o.tn_knee = s.ik.tn_knee;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "duet report: %s: torques in N·m, the band in every phase (%s)\n", run_dir.c_str(), e.what());
   }

@@ -78,6 +78,7 @@ struct CycleRecord {
 
   VectorXd q_ref;    // the IK's reference after the cycle
   VectorXd q_plant;  // the plant's joint positions after the step
+  VectorXd qd_plant;  // the plant's joint speeds at the cycle's start (where its T-N curve cut τ)
 
   bool has_object = false;
   sim::ObjectFigures object;

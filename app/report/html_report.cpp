@@ -2,9 +2,11 @@
 
 #include "html_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
+#include "duet/actuator.hpp"
 #include "duet/error.hpp"
 #include "expect.hpp"
 #include "html_page.hpp"
@@ -92,21 +94,41 @@ Chart tracking_chart(const LogTable& log, SeriesSet& s) {
   return c;
 }
 
-Chart torque_chart(const LogTable& log, const std::map<std::string, double>& tau_max, SeriesSet& s) {
-  const bool scaled = !tau_max.empty();
-  Chart c{"torque", scaled ? "Torques / τ_max (T-N limit at low speed: ±1)" : "Torques", scaled ? "τ / τ_max" : "N·m",
-          {}, {}, {}, {}};
+// each torque as a fraction of its limit: of the T-N curve at the joint's speed (34)-(35) when the
+// log has the speeds (log.joint_speeds), else of τ_max (the curve's low-speed part)
+Chart torque_chart(const LogTable& log, const RunReportOptions& o, SeriesSet& s) {
+  const bool scaled = !o.tau_max.empty();
+  const bool tn = scaled && !o.qd_max.empty() && log.find("qd_" + o.tau_max.begin()->first) >= 0;
+  Chart c{"torque", "Torques", "N·m", {}, {}, {}, {}};
+  if (tn) {
+    c.title = "Torques / the T-N limit at the joint's speed (limits: ±1)";
+    c.unit = "τ / τ_high(q̇), τ / |τ_low(q̇)|";
+    c.note = "Each torque over the limit its sign meets on the T-N curve at the plant's joint speed (log.joint_speeds).";
+  } else if (scaled) {
+    c.title = "Torques / τ_max (T-N limit at low speed: ±1)";
+    c.unit = "τ / τ_max";
+    c.note = "The T-N curve lowers the limit above a fraction (ik.torque_speed.knee) of the joint's rated speed; this "
+             "log has no joint speeds (log.joint_speeds), so the lines mark the low-speed limit ±τ_max "
+             "(stabilizer.saturated_cycles counts the cycles that met the curve).";
+  }
   if (scaled) c.hlines = {-1, 1};
-  c.note = "The T-N curve lowers the limit above half the joint's rated speed; joint speeds are not in log.csv, so "
-           "the lines mark the low-speed limit ±τ_max (stabilizer.saturated_cycles counts the cycles that met the curve).";
   for (const std::string& name : log.names) {
     if (name.rfind("tau_", 0) != 0) continue;
     std::vector<double> v = column(log, name);
     const std::string joint = name.substr(4);
-    if (scaled) {
-      const auto it = tau_max.find(joint);
-      const double m = it == tau_max.end() || it->second <= 0 ? std::nan("") : it->second;
-      for (double& x : v) x /= m;
+    const auto tm = o.tau_max.find(joint);
+    const double tau_max = tm == o.tau_max.end() || tm->second <= 0 ? std::nan("") : tm->second;
+    if (tn) {
+      const auto vm = o.qd_max.find(joint);
+      const TorqueSpeedCurve curve{tau_max, vm == o.qd_max.end() ? std::nan("") : vm->second, o.tn_knee};
+      const std::vector<double> qd = column(log, "qd_" + joint);
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        // [NUMERIC] a limit of 0 (beyond q̇_max) counted as 0.1 % of τ_max: the ratio stays finite
+        const double limit = v[i] >= 0 ? curve.tau_high(qd[i]) : -curve.tau_low(qd[i]);
+        v[i] /= std::max(limit, 1e-3 * tau_max);
+      }
+    } else if (scaled) {
+      for (double& x : v) x /= tau_max;
     }
     c.labels.push_back(joint);
     c.series.push_back(s.add(std::move(v)));
@@ -136,7 +158,7 @@ Chart qp_chart(const LogTable& log, SeriesSet& s) {
 std::vector<Chart> charts_of(const LogTable& log, const json& summary, const RunReportOptions& o, SeriesSet& s) {
   std::vector<Chart> charts{band_chart(log, summary, o.bimanual_by_phase, "reference", s),
                             band_chart(log, summary, o.bimanual_by_phase, "plant", s),
-                            tracking_chart(log, s), torque_chart(log, o.tau_max, s), qp_chart(log, s)};
+                            tracking_chart(log, s), torque_chart(log, o, s), qp_chart(log, s)};
   if (log.find("obj_force") >= 0) {
     Chart c{"object", "Object force: measured against commanded", "N", {"measured", "raw"}, {}, {}, {}};
     c.series = {s.add(column(log, "obj_force")), s.add(column(log, "obj_force_raw"))};
@@ -161,7 +183,7 @@ std::vector<std::string> wanted_columns(const std::vector<std::string>& header) 
   for (const char* p : {"des_r", "des_l", "ref_r", "ref_l", "meas_r", "meas_l"})
     for (const char* a : {"x", "y", "z"}) w.push_back(std::string(p) + "_" + a);
   for (const std::string& h : header)
-    if (h.rfind("tau_", 0) == 0) w.push_back(h);
+    if (h.rfind("tau_", 0) == 0 || h.rfind("qd_", 0) == 0) w.push_back(h);
   return w;
 }
 

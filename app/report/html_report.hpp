@@ -28,6 +28,8 @@ ReportKind report_kind(const std::filesystem::path& dir);
 struct RunReportOptions {
   std::filesystem::path out;                // the page's file (links and the video are relative to it)
   std::map<std::string, double> tau_max;    // per QP joint (URDF effort), N·m; empty: torques in N·m
+  std::map<std::string, double> qd_max;     // per QP joint (URDF velocity), rad/s: with the log's qd_<joint>
+  double tn_knee = 0.5;                     // columns, torques against the T-N curve at the joint's speed
   std::vector<bool> bimanual_by_phase;      // the bimanual task on in phase i (the band exists only
                                             // then: the band charts leave the others blank); empty: on
   std::size_t buckets = 1500;               // pixel columns the decimation keeps min and max for

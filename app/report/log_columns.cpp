@@ -61,6 +61,11 @@ std::vector<LogColumns> log_columns(const LogLayout& layout) {
   LogColumns tau{{}, [](R r, L log) { log.values(r.tau); }};
   for (const std::string& j : layout.qp_joints) tau.names.push_back("tau_" + j);
   t.push_back(std::move(tau));
+  if (layout.joint_speeds) {
+    LogColumns qd{{}, [](R r, L log) { log.values(r.qd_plant); }};
+    for (const std::string& j : layout.qp_joints) qd.names.push_back("qd_" + j);
+    t.push_back(std::move(qd));
+  }
   if (layout.object)
     t.push_back({{"obj_force", "obj_force_raw", "obj_displacement", "obj_grasped", "obj_slack", "obj_torn",
                   "obj_dropped"},

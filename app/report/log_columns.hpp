@@ -33,6 +33,7 @@ struct LogLayout {
   bool timing = true;                  // the wall-clock columns
   bool object = false;                 // the obj_* columns
   bool self_collision = false;         // the sc_* columns
+  bool joint_speeds = false;           // the qd_<joint> columns
 };
 
 // the table of log.csv's columns for `layout`

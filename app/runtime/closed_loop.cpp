@@ -68,7 +68,7 @@ ClosedLoop::ClosedLoop(const Scenario& s, RobotSetup& robot)
   stabilizer_.set_friction_compensation(s.stabilizer_friction_compensation);
   ik_.reset(robot.q_home_qp);
   const int n = robot.model.nv();
-  for (VectorXd* v : {&q_, &qd_, &q_true_, &qd_true_, &q_good_, &qd_good_, &rec_.tau, &rec_.q_ref, &rec_.q_plant})
+  for (VectorXd* v : {&q_, &qd_, &q_true_, &qd_true_, &q_good_, &qd_good_, &rec_.tau, &rec_.q_ref, &rec_.q_plant, &rec_.qd_plant})
     v->resize(n);
   rec_.saturated_joint.assign(static_cast<std::size_t>(n), 0);
   robot.plant.read_q(robot.qp_set, q_good_);  // the last finite reading: at power-on, the start state
@@ -104,6 +104,7 @@ unsigned ClosedLoop::read_sensors(std::int64_t k) {
   // the joint sensors, through their faults; a non-finite reading is never used
   robot_.plant.read_q(robot_.qp_set, q_true_);
   robot_.plant.read_qd(robot_.qp_set, qd_true_);
+  rec_.qd_plant = qd_true_;
   const unsigned fault = sensors_.read(k, q_true_, qd_true_, q_, qd_);
   if (fault & kFaultNonFinite) {
     q_ = q_good_, qd_ = qd_good_;

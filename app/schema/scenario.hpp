@@ -116,6 +116,7 @@ struct Scenario {
 
   // log
   int log_every = 1;
+  bool log_joint_speeds = false;  // qd_<joint> columns: the plant's QP joint speeds
 
   std::vector<Expectation> expect;
 

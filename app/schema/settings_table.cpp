@@ -359,6 +359,9 @@ std::vector<Setting> qp_and_other_rows() {
            "log and summarise the self-collision distances and the plant's self-contacts (on whenever "
            "ik.self_collision.enabled)"),
       integer<int>("log.every", [](Scenario& s) { return &s.log_every; }, 1, 1e6, "write every N-th control cycle to log.csv"),
+      flag("log.joint_speeds", [](Scenario& s) { return &s.log_joint_speeds; },
+           "add the plant's QP joint speeds (qd_<joint>, rad/s) to log.csv: the report then draws each torque "
+           "against the T-N curve at that speed"),
   };
 }
 

@@ -94,6 +94,11 @@ async function checkRun(browser, name, dir) {
     return { title: u.root.querySelector('.u-title').textContent, ink, points: u.data[0].length, plotWidth: u.bbox.width };
   }));
   const expected = JSON.parse(await page.$eval('#duet-data', e => e.textContent)).charts.length;
+  // a log with the joint speeds: the torques are drawn against the T-N curve at speed
+  const speeds = fs.readFileSync(path.join(dir, 'log.csv'), 'utf8').slice(0, 20000).split('\n')[0].includes(',qd_');
+  const torque = charts.find(c => c.title.startsWith('Torques'));
+  check(torque && torque.title.includes(speeds ? "T-N limit at the joint's speed" : 'τ_max'),
+        `${name}: torques ${speeds ? 'against the T-N curve at the logged speeds' : 'against τ_max'}: "${torque && torque.title}"`);
   check(charts.length === expected && expected >= 5, `${name}: ${charts.length} charts of ${expected}`);
   // a series drawn across the plot inks at least about its width in pixels, even a flat one
   for (const c of charts)

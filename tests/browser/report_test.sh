@@ -17,7 +17,8 @@ mkdir -p "$out"
 cd "$src"
 # a run whose expect: lines fail (exit 1) still has a report; only 0 and 1 are runs that finished
 run() { "$duet" run "$@" --quiet --report || (($? == 1)); }
-run scenarios/e1_tracking_constrained.yaml --out "$out/e1" --set duration=12 --video --fps 10
+# E1 logs its joint speeds (log.joint_speeds): its page draws the torques against the T-N curve at speed
+run scenarios/e1_tracking_constrained.yaml --out "$out/e1" --set duration=12 --set log.joint_speeds=true --video --fps 10
 run scenarios/e2_tension_constrained.yaml --out "$out/e2" --video --fps 10
 "$duet" compare scenarios/compare/reach.yaml --methods constrained,weighted --jobs 2 --out "$out/compare"
 "$duet" report "$out/compare"
