@@ -28,5 +28,6 @@ void add_bench_render_commands(Commands& c);  // duet bench render
 void add_bench_cycle_commands(Commands& c);   // duet bench cycle
 void add_compare_commands(Commands& c);       // duet compare
 void add_sweep_commands(Commands& c);         // duet sweep plan, run-one, parallel, slurm, status, collect
+void add_report_commands(Commands& c);        // duet report
 
 }  // namespace duet::app

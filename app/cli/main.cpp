@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   add_bench_cycle_commands(commands);
   add_compare_commands(commands);
   add_sweep_commands(commands);
+  add_report_commands(commands);
 
   try {
     root.parse(argc, argv);

@@ -81,6 +81,7 @@ struct CycleRecord {
   // rad: the angle of the plant base's z axis from the world's vertical after the step (the wheeled
   // base tips over when the robot's centre of mass leaves its wheels and casters)
   double base_tilt = 0.0;
+  VectorXd qd_plant;  // the plant's joint speeds at the cycle's start (where its T-N curve cut τ)
 
   bool has_object = false;
   sim::ObjectFigures object;
