@@ -189,3 +189,12 @@ add_test(NAME cli.sweep_slurm_matches_parallel
   COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/sweep_slurm.sh $<TARGET_FILE:duet> ${CMAKE_SOURCE_DIR}
           ${CMAKE_SOURCE_DIR}/tests/data/sweeps/short_24.yaml ${DUET_SCENARIO_RUNS}/sweep_slurm)
 set_tests_properties(cli.sweep_slurm_matches_parallel PROPERTIES LABELS "sweep" TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# a finding kept as a test (docs/fidelity.md, "Not yet kept at the plant"): the band damper at
+# ω_n = 10, ξ = 1 on the 0.1 Hz / 25° sine tips the robot over; the run fails its plant claims and
+# its verdict says the robot fell
+add_test(NAME cli.tip_over_is_reported
+  COMMAND $<TARGET_FILE:duet> run ${CMAKE_SOURCE_DIR}/scenarios/e1_tracking_constrained.yaml --no-timing
+          --out ${DUET_SCENARIO_RUNS}/tip_over --set trajectory.frequency=0.1 --set trajectory.orientation_amplitude_deg=25
+          --set duration=13 --set ik.damper.omega_n=10)
+set_tests_properties(cli.tip_over_is_reported PROPERTIES PASS_REGULAR_EXPRESSION "the robot tipped over: its base leaned")

@@ -60,6 +60,22 @@ std::string relaxation_note(const json& summary, const std::string& metric) {
   return note;
 }
 
+// a failed claim about the plant in a run where the robot fell: the base leaned past kTipped
+constexpr double kTipped = 0.1;  // rad (5.7°); E1's own runs lean under 0.006 rad
+std::string tip_note(const json& summary, const std::string& metric) {
+  const bool about_plant = metric.find("plant") != std::string::npos || metric.rfind("stabilizer", 0) == 0;
+  const json* tilt = find_figure(summary, "base.max_tilt");
+  const json* when = find_figure(summary, "base.max_tilt_time");
+  if (!about_plant || !tilt || !tilt->is_number() || tilt->get<double>() <= kTipped || !when || !when->is_number())
+    return {};
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "the robot tipped over: its base leaned %.2f rad from the vertical at t = %.2f s (nothing in the "
+                "controller models balance)",
+                tilt->get<double>(), when->get<double>());
+  return buf;
+}
+
 }  // namespace
 
 bool evaluate_expectations(const Scenario& s, json& summary) {
@@ -123,6 +139,7 @@ bool evaluate_expectations(const Scenario& s, json& summary) {
     }
     line["pass"] = pass;
     if (!pass && note.empty()) note = relaxation_note(summary, e.metric);
+    if (!pass && note.empty()) note = tip_note(summary, e.metric);
     if (!note.empty()) line["note"] = note;
     all = all && pass;
     verdict.push_back(line);

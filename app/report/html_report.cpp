@@ -159,6 +159,11 @@ std::vector<Chart> charts_of(const LogTable& log, const json& summary, const Run
   std::vector<Chart> charts{band_chart(log, summary, o.bimanual_by_phase, "reference", s),
                             band_chart(log, summary, o.bimanual_by_phase, "plant", s),
                             tracking_chart(log, s), torque_chart(log, o, s), qp_chart(log, s)};
+  if (log.find("base_tilt") >= 0) {  // the wheeled base tips over when the centre of mass leaves it
+    Chart c{"base", "Plant base: tilt from the vertical", "rad", {"tilt"}, {}, {}, {}};
+    c.series = {s.add(column(log, "base_tilt"))};
+    charts.push_back(c);
+  }
   if (log.find("obj_force") >= 0) {
     Chart c{"object", "Object force: measured against commanded", "N", {"measured", "raw"}, {}, {}, {}};
     c.series = {s.add(column(log, "obj_force")), s.add(column(log, "obj_force_raw"))};
@@ -177,7 +182,7 @@ std::vector<Chart> charts_of(const LogTable& log, const json& summary, const Run
 
 std::vector<std::string> wanted_columns(const std::vector<std::string>& header) {
   std::vector<std::string> w{"t", "phase", "qp_solve_us", "cycle_us", "qp_iterations", "outcome", "obj_force", "obj_force_raw",
-                             "sc_d_ref", "sc_d_plant"};
+                             "sc_d_ref", "sc_d_plant", "base_tilt"};
   for (const char* p : {"err_ref", "err_plant"})
     for (const char* a : kAxes) w.push_back(std::string(p) + "_" + a);
   for (const char* p : {"des_r", "des_l", "ref_r", "ref_l", "meas_r", "meas_l"})

@@ -122,5 +122,43 @@ TEST(RunFigures, RelaxationIsCountedPerBandAxisAndTheExcursionPerAxis) {
   EXPECT_EQ(note.find("x by"), std::string::npos) << note;  // x never left the band
 }
 
+TEST(RunFigures, AFailedPlantClaimOfARobotThatFellSaysSo) {
+  const FaultSpec faults;
+  RunMetrics m(two_joints(), faults);
+  for (int k = 0; k < 100; ++k) {
+    CycleRecord r = record(k);
+    r.base_tilt = k < 60 ? 0.002 : 0.05 * (k - 59);  // upright, then falling from cycle 60
+    if (k == 99) r.margin_plant[0] = -0.05;           // the hands 50 mm out of the band
+    m.add(r);
+  }
+  json s;
+  m.write(s);
+  EXPECT_NEAR(s["base"]["max_tilt"].get<double>(), 2.0, 1e-12);
+  EXPECT_NEAR(s["base"]["max_tilt_time"].get<double>(), record(99).t, 1e-12);
+  Scenario sc;
+  sc.expect.push_back({"relative_error.plant.max_outside <= 0.001", "relative_error.plant.max_outside", "<=", "",
+                       {0.001}, "synthetic:1:1"});
+  sc.expect.push_back({"joint_limits.max_violation_reference <= 0", "joint_limits.max_violation_reference", "<=", "",
+                       {0.0}, "synthetic:2:1"});
+  EXPECT_FALSE(evaluate_expectations(sc, s));
+  const std::string note = s["verdict"][0]["note"].get<std::string>();
+  EXPECT_NE(note.find("the robot tipped over: its base leaned 2.00 rad"), std::string::npos) << note;
+  EXPECT_TRUE(s["verdict"][1]["pass"].get<bool>());
+  EXPECT_FALSE(s["verdict"][1].contains("note"));  // a claim about the reference that holds says nothing
+
+  // upright: a failed plant claim carries no such note
+  RunMetrics upright(two_joints(), faults);
+  for (int k = 0; k < 100; ++k) {
+    CycleRecord r = record(k);
+    r.base_tilt = 0.002;
+    if (k == 99) r.margin_plant[0] = -0.05;
+    upright.add(r);
+  }
+  json u;
+  upright.write(u);
+  EXPECT_FALSE(evaluate_expectations(sc, u));
+  EXPECT_FALSE(u["verdict"][0].contains("note"));
+}
+
 }  // namespace
 }  // namespace duet::app
