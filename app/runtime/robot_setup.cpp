@@ -40,11 +40,11 @@ RobotSetup RobotSetup::load(const std::string& urdf, const std::string& mjcf, co
 
   // The held joints' servo: critically damped at ω on the full mass matrix (hold_other_joints).
   // [NUMERIC] ω = 30 rad/s, chosen by measurement (docs/robot.md "The joints outside the QP"). A
-  // diagonal PD, τ = M_ii (ω² e − 2ω ė) + bias, left the fingers to be flung by the wrist (E1 at
-  // 0.1 Hz / 25° with the stabilizer at ω = 30: the hands 2.7 mm past the band on y) and is not
-  // stable much stiffer than 10 rad/s. The wheels hold the base with a velocity loop (through the
-  // floor a wheel moves ~0.5 kg·m², not its own 0.01): 10 N·m·s/rad, and a weak position term
-  // against creep.
+  // diagonal PD at 10 rad/s, τ = M_ii (ω² e − 2ω ė) + bias, left the fingers to be flung by the
+  // wrist (E1 at 0.1 Hz / 25° with the stabilizer at ω = 30: the hands 2.7 mm past the band on y);
+  // ω of the servo from 10 to 60 gives the same figures. The wheels hold the base with a velocity
+  // loop (through the floor a wheel moves ~0.5 kg·m², not its own 0.01): 10 N·m·s/rad, and a weak
+  // position term against creep.
   const mjModel& m = r.plant.model();
   const double omega = 30.0;
   r.kp_other.resize(r.other_set.size());
