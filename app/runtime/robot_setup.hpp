@@ -1,6 +1,6 @@
 #pragma once
 // The robot as a run sees it: core's model of the QP's 19 joints (torso, right arm, left arm, SPEC
-// §2), the MuJoCo plant, the home posture, and the PD loops that hold every joint outside the QP
+// §2), the MuJoCo plant, the home posture, and the servo that holds every joint outside the QP
 // (wheels, head, hand, gripper).
 
 #include <map>
