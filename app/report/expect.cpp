@@ -61,7 +61,9 @@ std::string relaxation_note(const json& summary, const std::string& metric) {
 }
 
 // a failed claim about the plant in a run where the robot fell: the base leaned past kTipped
-constexpr double kTipped = 0.1;  // rad (5.7°); E1's own runs lean under 0.006 rad
+// [NUMERIC] 0.3 rad (17°): E1 as shipped leans 2.3 mrad and its variants at most 0.10 rad (a wheel
+// off the floor, docs/fidelity.md); a robot that falls passes 1 rad within a second
+constexpr double kTipped = 0.3;
 std::string tip_note(const json& summary, const std::string& metric) {
   const bool about_plant = metric.find("plant") != std::string::npos || metric.rfind("stabilizer", 0) == 0;
   const json* tilt = find_figure(summary, "base.max_tilt");

@@ -146,11 +146,12 @@ TEST(RunFigures, AFailedPlantClaimOfARobotThatFellSaysSo) {
   EXPECT_TRUE(s["verdict"][1]["pass"].get<bool>());
   EXPECT_FALSE(s["verdict"][1].contains("note"));  // a claim about the reference that holds says nothing
 
-  // upright: a failed plant claim carries no such note
+  // rocked but standing (0.1 rad, as E1's 3 mm / 0.5° variant at 0.1 Hz): a failed plant claim
+  // carries no such note
   RunMetrics upright(two_joints(), faults);
   for (int k = 0; k < 100; ++k) {
     CycleRecord r = record(k);
-    r.base_tilt = 0.002;
+    r.base_tilt = 0.1;
     if (k == 99) r.margin_plant[0] = -0.05;
     upright.add(r);
   }
