@@ -32,6 +32,7 @@
 #include "expect.hpp"
 #include "scenario.hpp"
 #include "settings_table.hpp"
+#include "table_cells.hpp"
 
 extern char** environ;
 
@@ -110,12 +111,6 @@ void run_all(std::vector<Run>& runs, const std::vector<std::string>& sets, int j
   }
 }
 
-std::string num(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", x);
-  return b;
-}
-
 // one row: the figures of a run's summary.json (null when the run wrote none)
 json row_of(const Run& r) {
   json row{{"scenario", r.scenario}, {"method", r.method}, {"exit_code", r.exit_code}};
@@ -156,14 +151,6 @@ std::vector<std::string> columns() {
   return c;
 }
 
-std::string cell(const json& v) {
-  if (v.is_null()) return "";
-  if (v.is_string()) return v.get<std::string>();
-  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
-  if (v.is_number_integer()) return std::to_string(v.get<long long>());
-  return num(v.get<double>());
-}
-
 void write_outputs(const fs::path& out, const std::vector<json>& rows) {
   const std::vector<std::string> cols = columns();
   std::ofstream csv(out / "comparison.csv"), md(out / "comparison.md");
@@ -177,7 +164,7 @@ void write_outputs(const fs::path& out, const std::vector<json>& rows) {
   md << head << "|\n" << rule << "|\n";
   for (const json& r : rows) {
     for (size_t i = 0; i < cols.size(); ++i) {
-      const std::string c = r.contains(cols[i]) ? cell(r[cols[i]]) : "";
+      const std::string c = r.contains(cols[i]) ? table_cell(r[cols[i]]) : "";
       csv << (i ? "," : "") << c;
       md << "| " << c << " ";
     }

@@ -11,35 +11,13 @@
 #include "expect.hpp"
 #include "paths.hpp"
 #include "sweep.hpp"
+#include "table_cells.hpp"
 
 namespace duet::app {
 namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
-
-std::string num(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", x);
-  return b;
-}
-
-std::string cell(const json& v) {
-  if (v.is_null()) return "";
-  if (v.is_string()) return v.get<std::string>();
-  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
-  if (v.is_number_integer()) return std::to_string(v.get<long long>());
-  if (v.is_number()) return num(v.get<double>());
-  if (v.is_array()) {  // a 6-vector and the like: its elements, ';'-separated
-    std::string s;
-    for (const json& e : v) {
-      if (!s.empty()) s += ';';
-      s += cell(e);
-    }
-    return s;
-  }
-  return v.dump();
-}
 
 // max over the six axes of max |error| / tolerance (Δd of (21)-(22)) at `where`, or null
 json worst_over_tolerance(const json& s, const char* where) {
@@ -93,13 +71,6 @@ std::vector<std::string> columns(const Plan& p) {
   return c;
 }
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  return q + "\"";
-}
-
 std::string python() { return fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3"; }
 
 }  // namespace
@@ -117,7 +88,7 @@ int collect_sweep(const Plan& p, bool maps) {
   csv << "\n";
   for (const json& r : rows) {
     for (std::size_t i = 0; i < cols.size(); ++i)
-      csv << (i ? "," : "") << csv_field(r.contains(cols[i]) ? cell(r[cols[i]]) : "");
+      csv << (i ? "," : "") << csv_field(r.contains(cols[i]) ? table_cell(r[cols[i]]) : "");
     csv << "\n";
   }
   json j = p.meta;

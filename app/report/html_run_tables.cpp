@@ -72,19 +72,22 @@ std::string figure_tables(const json& summary) {
   std::string t = "<table class=\"figures\"><tbody>\n";
   t += row("smallest band margin, reference (x y z, rx ry rz)", margin_text(summary, "reference"), "mm, deg");
   t += row("smallest band margin, plant (x y z, rx ry rz)", margin_text(summary, "plant"), "mm, deg");
-  figure_row(t, summary, "tolerance", "tolerance Δd", "m, deg");
-  figure_row(t, summary, "samples_outside_band.reference", "samples outside the band, reference", "");
-  figure_row(t, summary, "samples_outside_band.plant", "samples outside the band, plant", "");
-  figure_row(t, summary, "qp.solve_us.median", "QP solve time, median", "µs");
-  figure_row(t, summary, "qp.solve_us.p99", "QP solve time, p99", "µs");
-  figure_row(t, summary, "qp.solve_us.max", "QP solve time, max", "µs");
-  figure_row(t, summary, "qp.relaxed_cycles", "relaxed cycles (band slack)", "");
-  figure_row(t, summary, "qp.held_cycles", "held cycles", "");
-  figure_row(t, summary, "qp.max_iterations", "QP iterations, max", "");
-  figure_row(t, summary, "stabilizer.saturated_cycles", "cycles on the T-N curve (stabilizer)", "");
-  figure_row(t, summary, "tracking.primary_rms_position", "primary hand tracking, RMS", "m");
-  figure_row(t, summary, "joint_limits.max_violation_plant", "joint limit violation, plant", "rad");
-  figure_row(t, summary, "realtime_factor", "real-time factor", "");
+  // the key figures: summary.json name, label, unit
+  static const char* const key_figures[][3] = {
+      {"tolerance", "tolerance Δd", "m, deg"},
+      {"samples_outside_band.reference", "samples outside the band, reference", ""},
+      {"samples_outside_band.plant", "samples outside the band, plant", ""},
+      {"qp.solve_us.median", "QP solve time, median", "µs"},
+      {"qp.solve_us.p99", "QP solve time, p99", "µs"},
+      {"qp.solve_us.max", "QP solve time, max", "µs"},
+      {"qp.relaxed_cycles", "relaxed cycles (band slack)", ""},
+      {"qp.held_cycles", "held cycles", ""},
+      {"qp.max_iterations", "QP iterations, max", ""},
+      {"stabilizer.saturated_cycles", "cycles on the T-N curve (stabilizer)", ""},
+      {"tracking.primary_rms_position", "primary hand tracking, RMS", "m"},
+      {"joint_limits.max_violation_plant", "joint limit violation, plant", "rad"},
+      {"realtime_factor", "real-time factor", ""}};
+  for (const auto& [name, label, unit] : key_figures) figure_row(t, summary, name, label, unit);
   if (summary.contains("faults") && summary["faults"].is_object())
     for (const auto& [key, value] : summary["faults"].items())
       if (!value.is_structured()) t += row("faults." + key, html::value_text(value));
