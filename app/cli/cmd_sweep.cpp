@@ -3,14 +3,17 @@
 // Exit codes: 2 bad input (a sweep file, a plan folder, an option), before anything runs or is
 // written; run-one: 0 when its run is complete (passed or not: the verdict is the run's finding,
 // in its summary), else the run's own code (130 / 143 interrupted); parallel and status: 0 when
-// every run is complete, 3 when some are not.
+// every run is complete, 3 when some are not; parallel 130 / 143 when it was interrupted (its runs
+// stopped, each writing its interrupted summary).
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -31,6 +34,43 @@ namespace duet::app {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
+namespace {
+
+// while duet waits on a child (parallel, sbatch, python), SIGINT / SIGTERM sent to duet alone go on
+// to the child, and duet waits for it to finish (parallel then stops its runs, which write their
+// interrupted summaries) instead of leaving it orphaned
+volatile std::sig_atomic_t g_child = 0;
+volatile std::sig_atomic_t g_child_signal = 0;
+extern "C" void forward_signal(int sig) {
+  g_child_signal = sig;
+  if (g_child > 0) kill(static_cast<pid_t>(g_child), sig);
+}
+
+class ForwardSignals {
+ public:
+  ForwardSignals() {
+    struct sigaction sa {};
+    sa.sa_handler = forward_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~ForwardSignals() {
+    g_child = 0;
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  ForwardSignals(const ForwardSignals&) = delete;
+  ForwardSignals& operator=(const ForwardSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+}  // namespace
+
+int child_signal() { return g_child_signal; }
+
 int spawn_wait(const std::vector<std::string>& args, std::string* out) {
   std::vector<char*> argv;
   std::vector<std::string> copy = args;
@@ -45,7 +85,10 @@ int spawn_wait(const std::vector<std::string>& args, std::string* out) {
     posix_spawn_file_actions_addclose(&actions, fds[0]);
   }
   pid_t pid = 0;
+  g_child_signal = 0;
+  ForwardSignals forward;
   const int err = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  if (err == 0) g_child = pid;
   posix_spawn_file_actions_destroy(&actions);
   if (out) close(fds[1]);
   if (err != 0) {
@@ -207,8 +250,11 @@ void add_parallel(CLI::App& sweep, Commands& c) {
         j.find_first_of("0123456789") == std::string::npos)
       throw InputError("--jobs " + j, "", "expected N, +N, -N or N% (GNU parallel's --jobs)");
     const Plan p = read_plan(a->dir);
+    // --termseq: a run stopped by parallel (it got SIGINT / SIGTERM) has 10 s to finish its cycle
+    // and write its interrupted summary before SIGKILL; parallel's default gives it 0.35 s
     std::vector<std::string> args{"parallel", "--jobs", a->jobs, "--joblog", (p.dir / "parallel.joblog").string(),
-                                  "--resume-failed", "--arg-file", (p.dir / "ids.txt").string()};
+                                  "--resume-failed", "--termseq", "TERM,10000,KILL,25",
+                                  "--arg-file", (p.dir / "ids.txt").string()};
     if (!a->sshloginfile.empty()) {
       if (!fs::exists(a->sshloginfile)) throw InputError("--sshloginfile " + a->sshloginfile, "", "no such file");
       args.insert(args.end(), {"--sshloginfile", fs::absolute(a->sshloginfile).string()});
@@ -225,6 +271,7 @@ void add_parallel(CLI::App& sweep, Commands& c) {
     const int code = spawn_wait(args);
     if (code != 0) std::fprintf(stderr, "duet sweep parallel: parallel exited %d\n", code);
     c.exit_code = print_status(p) == 0 ? kExitOk : kExitRuntimeFailure;
+    if (const int sig = child_signal()) c.exit_code = sig == SIGINT ? kExitSigint : kExitSigterm;
   });
 }
 

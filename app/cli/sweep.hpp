@@ -99,8 +99,10 @@ std::string id_ranges(const std::vector<int>& ids);
 namespace duet::app {
 
 // Runs `args` (args[0] looked up in PATH), waits; its exit code (128 + signal when killed). With
-// `out`, its stdout is captured there.
+// `out`, its stdout is captured there. SIGINT / SIGTERM that reach duet meanwhile are passed on to
+// the child, which is waited for; child_signal() is the last such signal of the last spawn_wait (0: none).
 int spawn_wait(const std::vector<std::string>& args, std::string* out = nullptr);
+int child_signal();
 
 // DIR/sweep.csv, DIR/sweep.json (one row per run: axes, state, verdict, figures) and, unless
 // `maps` is false, the maps (scripts/plot_sweep.py). Returns the number of runs not complete.

@@ -110,6 +110,9 @@ MetricsSetup metrics_setup(const Scenario& s, const RobotSetup& robot, const Clo
 }  // namespace
 
 RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
+  // a signal during the set-up is kept: the loop then does not start, and the run still leaves its
+  // (empty) log and interrupted summary
+  SignalGuard signals;
   // ---- set-up: everything that can be wrong with the input fails here, before the output folder
   RobotSetup robot = RobotSetup::load(s.urdf, s.mjcf, s.home);
   ClosedLoop loop(s, robot);
@@ -130,7 +133,6 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   frames.set_pair_names(metrics.setup().self_collision_pairs);
 
   // ---- the loop
-  SignalGuard signals;
   Progress progress(s, opt.quiet);
   std::string failure;
   ik::HandTargets targets;

@@ -67,8 +67,10 @@ one_running() {
   return 1
 }
 
-# the sweep in its own process group; killed (SIGTERM to the group: parallel and the runs) once a
-# quarter of the runs are done and a run is inside its loop (or, failing that, three quarters done)
+# the sweep in its own session; SIGTERM to duet sweep parallel alone once a quarter of the runs are
+# done and a run is inside its loop (or, failing that, three quarters done): duet passes it on to
+# parallel, parallel to its runs (each in its own process group), and duet returns, 143, only once
+# they have all stopped, those inside their loop having written an interrupted summary
 setsid "$duet" sweep parallel "$dir" --jobs 2 > "$out/first.out" 2>&1 &
 pid=$!
 for _ in $(seq 6000); do
@@ -77,9 +79,15 @@ for _ in $(seq 6000); do
   (( n >= 3 * total / 4 )) && break
   sleep 0.01
 done
-kill -TERM -- "-$pid" 2>/dev/null || kill -TERM "$pid"
-wait "$pid" || true
-sleep 0.5  # the group's last runs writing their interrupted summaries
+kill -TERM "$pid"
+code=0
+wait "$pid" || code=$?
+[[ $code -eq 143 ]] || { cat "$out/first.out"; echo "FAIL: duet sweep parallel exited $code after SIGTERM, not 143"; exit 1; }
+for c in /proc/[0-9]*/cmdline; do  # (procps' pgrep need not be installed)
+  if tr '\0' ' ' < "$c" 2>/dev/null | grep -qF "sweep run-one $dir "; then
+    echo "FAIL: a run still going after duet sweep parallel returned: $c"; exit 1
+  fi
+done
 states > "$out/before.txt"
 done_before=$(grep -c ' complete$' "$out/before.txt" || true)
 interrupted_before=$(grep -c ' interrupted$' "$out/before.txt" || true)
