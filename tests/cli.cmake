@@ -62,6 +62,13 @@ duet_scenario_variant(e1_constrained_phase_pi2_pi4_0_amplitude_04 e1_tracking_co
 duet_scenario_variant(e1_constrained_omega_150_01hz e1_tracking_constrained.yaml
   stabilizer.omega=150 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13)
 duet_scenario_variant(e1_constrained_omega_30 e1_tracking_constrained.yaml stabilizer.omega=30)
+# ω = 30 on the fast sine leaves the band by 0.23° on rx without a tracking margin (docs/fidelity.md);
+# with ik.tracking_margin 0.05 rad/s on the orientation rows (0.0955° at ω = 30) the reference keeps
+# that far inside (its line: 2° − 0.095°) and the plant keeps the claim
+duet_scenario_variant(e1_constrained_omega_30_01hz_tracking_margin e1_tracking_constrained.yaml
+  stabilizer.omega=30 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13
+  "ik.tracking_margin=[0, 0, 0, 0.05, 0.05, 0.05]"
+  "expect.1=relative_error.reference.max_abs <= [0.015, 0.015, 0.015, 1.905, 1.905, 1.905]")
 # the plant at 0.1 ms (fidelity.convergence_* runs E1 itself at the four steps)
 duet_scenario_variant(e1_constrained_plant_01ms_01hz e1_tracking_constrained.yaml
   control.substeps=10 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13)

@@ -59,7 +59,7 @@ ClosedLoop::ClosedLoop(const Scenario& s, RobotSetup& robot)
     : s_(s),
       robot_(prepare_plant(robot, s)),
       self_collision_(load_self_collision(s, robot.model)),
-      ik_(robot.model, s.ik, extra_blocks(s, robot.model, self_collision_.get())),
+      ik_(robot.model, s.ik_settings(), extra_blocks(s, robot.model, self_collision_.get())),
       stabilizer_(robot.model, stabilizer_gains(robot.model, s)),
       object_(sim::make_scene_object(s.object, robot.plant)),
       sensors_(s.faults, robot.qp_joints, s.seed, s.ik.dt),

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <limits>
 #include <sstream>
+#include <sstream>
 
 namespace duet::app {
 namespace {
@@ -174,6 +175,27 @@ constexpr double kShortestPhase = 1e-3;  // s, the least `duration` of a phase
 // the last phase's duration, reads back). Times within kTimeTol of each other are the same time:
 // sums of durations carry rounding (0.1 + 0.2 is 0.30000000000000004).
 constexpr double kTimeTol = 1e-9;  // s
+// the band's rows keep band_margin + tracking_margin / ω inside the band on each side: less than half
+// the tolerance, per axis, or no motion is left inside it
+void check_band_margins(const YamlReader& r, const Scenario& s) {
+  const char* axes[6] = {"x", "y", "z", "rx", "ry", "rz"};
+  const YAML::Node ik = r.root()["ik"];
+  const YAML::Node node = ik && ik["tracking_margin"] ? ik["tracking_margin"] : ik && ik["band_margin"] ? ik["band_margin"] : r.root();
+  if (s.stabilizer_omega <= 0.0 && (s.tracking_margin.array() > 0.0).any())
+    r.fail(node, "ik.tracking_margin", "needs stabilizer.omega > 0 (the margin is tracking_margin / stabilizer.omega)");
+  const Vector6d m = s.ik_settings().band_margin;
+  for (int i = 0; i < 6; ++i) {
+    if (2.0 * m[i] < s.ik.delta_d[i]) continue;
+    const double scale = i < 3 ? 1.0 : 180.0 / M_PI;
+    std::ostringstream what;
+    what << "on " << axes[i] << " the band's rows would keep " << m[i] * scale << (i < 3 ? " m" : " deg")
+         << " inside a tolerance of " << s.ik.delta_d[i] * scale << (i < 3 ? " m" : " deg")
+         << " (ik.band_margin + ik.tracking_margin / stabilizer.omega must be under half the tolerance): "
+            "lower ik.tracking_margin, raise stabilizer.omega or widen ik.tolerance";
+    r.fail(node, ik && ik["tracking_margin"] ? "ik.tracking_margin" : "ik.band_margin", what.str());
+  }
+}
+
 void check_phase_end(const YamlReader& r, const YAML::Node& phase, const std::string& path, double end,
                      double duration, const YAML::Node& last, std::size_t last_index) {
   const auto fail = [&](const std::string& what) {
@@ -264,6 +286,8 @@ Scenario read_scenario(const std::string& path, const std::vector<std::string>& 
     r.fail(node, "ik.self_collision", "influence_distance must be greater than safety_distance");
   }
 
+  check_band_margins(r, s);
+
   if (const YAML::Node t = root["trajectory"]) s.trajectory = read_generator(r, t, "trajectory", false, base_dir);
 
   if (const YAML::Node ph = root["phases"]) {
@@ -334,6 +358,12 @@ Scenario read_scenario(const std::string& path, const std::vector<std::string>& 
     for (std::size_t i = 0; i < e.size(); ++i) s.expect.push_back(read_expectation(r, e[i], "expect." + std::to_string(i), figures));
   }
   return s;
+}
+
+ik::IKSettings Scenario::ik_settings() const {
+  ik::IKSettings settings = ik;
+  if (stabilizer_omega > 0.0) settings.band_margin += tracking_margin / stabilizer_omega;
+  return settings;
 }
 
 std::string Scenario::resolved_yaml() const {

@@ -108,6 +108,12 @@ struct Scenario {
   double stabilizer_omega = 30.0;  // rad/s: Kp = ω², Kd = 2ω
   double stabilizer_omega_torso = 60.0;  // rad/s, the torso joints' (docs/controller.md, "Stabilizer")
   bool stabilizer_friction_compensation = true;  // + D q̇_ref + F tanh(q̇_ref / v_f)
+  // m/s, rad/s: the band's rows keep tracking_margin / stabilizer_omega inside it besides
+  // ik.band_margin, the stabilizer's lag behind its reference planned in (docs/fidelity.md, "The
+  // tracking margin": the plant's largest |d_plant − d_ref| on the 0.1 Hz / 25° sine is ≈ 0.15 rad/s / ω)
+  Vector6d tracking_margin = Vector6d::Zero();
+  // the IK's settings as the run uses them: ik with the tracking margin added to band_margin
+  ik::IKSettings ik_settings() const;
 
   GeneratorSpec trajectory;
   std::vector<PhaseSpec> phases;

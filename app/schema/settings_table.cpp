@@ -292,6 +292,9 @@ std::vector<Setting> ik_constraint_rows() {
            "J_l⁻¹ in the orientation rows, or (19)'s small-angle form"),
       numbers("ik.band_margin", 6, [](Scenario& s) { return s.ik.band_margin.data(); }, 0.0, 0.01, "m, rad",
               "the band's rows keep this far inside it (the discrete rows' O(Δt³) error); under half the tolerance"),
+      numbers("ik.tracking_margin", 6, [](Scenario& s) { return s.tracking_margin.data(); }, 0.0, 10.0, "m/s, rad/s",
+              "and tracking_margin / stabilizer.omega further: the stabilizer's lag behind the reference planned in "
+              "(docs/fidelity.md)"),
       following(numbers("ik.joint_limits.omega_n", 1, [](Scenario& s) { return &s.ik.joint_omega_n; }, 1e-3, 1e4,
                         "rad/s", "ω_n of the joint-limit damper (32)-(33)"),
                 "ik.damper.omega_n", 1, [](Scenario& s) { return &s.ik.omega_n; },

@@ -129,6 +129,27 @@ TEST(SettingsTable, KeysReachCoresSettingsInItsUnits) {
   EXPECT_NE(error_of(kBase, {"ik.joint_limits.qdd_max=.inf"}).find("'.inf' is not a number (expected a number in [0.001, 1000000]), or off"), std::string::npos);
 }
 
+// ik.tracking_margin / stabilizer.omega joins ik.band_margin in the IK the run builds (the resolved
+// scenario keeps the two apart); a margin of half the tolerance or more is refused, naming the key
+TEST(SettingsTable, TheTrackingMarginOverOmegaJoinsTheBandMargin) {
+  const Scenario s = load_scenario(kBase, {"stabilizer.omega=40", "ik.band_margin=2e-5",
+                                           "ik.tracking_margin=[0.004, 0, 0, 0.08, 0, 0.04]"});
+  EXPECT_EQ(s.ik.band_margin, Vector6d::Constant(2e-5));
+  Vector6d expected = Vector6d::Constant(2e-5);
+  expected[0] += 0.004 / 40.0;
+  expected[3] += 0.08 / 40.0;
+  expected[5] += 0.04 / 40.0;
+  const RobotSetup robot = RobotSetup::load(s.urdf, s.mjcf, s.home);
+  const ik::BimanualIK ik(robot.model, s.ik_settings());
+  EXPECT_EQ(ik.settings().band_margin, expected);
+  EXPECT_EQ(load_scenario(kBase, {}).ik_settings().band_margin, load_scenario(kBase, {}).ik.band_margin);
+  // 0.3 rad/s over 30 rad/s and the numeric 1e-5 rad: 0.5735 deg, over half of 1 deg
+  EXPECT_NE(error_of(kBase, {"stabilizer.omega=30", "ik.tolerance.orientation_deg=1", "ik.tracking_margin=[0, 0, 0, 0, 0.3, 0]"})
+                .find("key 'ik.tracking_margin': on ry the band's rows would keep 0.5735"),
+            std::string::npos);
+  EXPECT_EQ(error_of(kBase, {"stabilizer.omega=30", "ik.tolerance.orientation_deg=1.2", "ik.tracking_margin=[0, 0, 0, 0, 0.3, 0]"}), "");
+}
+
 TEST(SettingsTable, DefaultsAreCoresButTheScenariosHeadroom) {
   const Scenario s = load_scenario(kBase);
   const ik::IKSettings core;
