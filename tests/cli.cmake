@@ -62,9 +62,19 @@ duet_scenario_variant(e1_constrained_phase_pi2_pi4_0_amplitude_04 e1_tracking_co
 duet_scenario_variant(e1_constrained_omega_150_01hz e1_tracking_constrained.yaml
   stabilizer.omega=150 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13)
 duet_scenario_variant(e1_constrained_omega_30 e1_tracking_constrained.yaml stabilizer.omega=30)
-# ω = 30 on the fast sine leaves the band by 0.23° on rx without a tracking margin (docs/fidelity.md);
-# with ik.tracking_margin 0.05 rad/s on the orientation rows (0.0955° at ω = 30) the reference keeps
-# that far inside (its line: 2° − 0.095°) and the plant keeps the claim
+# ω = 30 on the fast sine, at 2° and at 3 mm / 0.5°: kept since the |q̈| cap (docs/fidelity.md,
+# "The acceleration cap"; without it rx + 0.23°, and 1.29 mm / 0.79° at 3 mm / 0.5°)
+duet_scenario_variant(e1_constrained_omega_30_01hz e1_tracking_constrained.yaml
+  stabilizer.omega=30 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13)
+duet_scenario_variant(e1_constrained_omega_30_01hz_3mm_05deg e1_tracking_constrained.yaml
+  stabilizer.omega=30 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13
+  ik.tolerance.position=0.003 ik.tolerance.orientation_deg=0.5)
+# the band damper at ω_n = 10, ξ = 1 on the fast sine: tipped the robot over before the cap
+# (cli.tip_over_is_reported keeps that run)
+duet_scenario_variant(e1_constrained_damper_10_01hz e1_tracking_constrained.yaml
+  ik.damper.omega_n=10 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13)
+# ik.tracking_margin 0.05 rad/s on the orientation rows (0.0955° at ω = 30): the reference keeps that
+# far inside its band (its line: 2° − 0.095°) and the plant keeps the claim (docs/fidelity.md)
 duet_scenario_variant(e1_constrained_omega_30_01hz_tracking_margin e1_tracking_constrained.yaml
   stabilizer.omega=30 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13
   "ik.tracking_margin=[0, 0, 0, 0.05, 0.05, 0.05]"
@@ -197,11 +207,12 @@ add_test(NAME cli.sweep_slurm_matches_parallel
           ${CMAKE_SOURCE_DIR}/tests/data/sweeps/short_24.yaml ${DUET_SCENARIO_RUNS}/sweep_slurm)
 set_tests_properties(cli.sweep_slurm_matches_parallel PROPERTIES LABELS "sweep" TIMEOUT 600 SKIP_RETURN_CODE 77)
 
-# a finding kept as a test (docs/fidelity.md, "Not yet kept at the plant"): the band damper at
-# ω_n = 10, ξ = 1 on the 0.1 Hz / 25° sine tips the robot over; the run fails its plant claims and
-# its verdict says the robot fell
+# a finding kept as a test (docs/fidelity.md, "The acceleration cap"): without the |q̈| cap, the band
+# damper at ω_n = 10, ξ = 1 on the 0.1 Hz / 25° sine tips the robot over; the run fails its plant
+# claims and its verdict says the robot fell. With the cap (the scenarios' default) the same run keeps
+# its claims: scenario.e1_constrained_damper_10_01hz
 add_test(NAME cli.tip_over_is_reported
   COMMAND $<TARGET_FILE:duet> run ${CMAKE_SOURCE_DIR}/scenarios/e1_tracking_constrained.yaml --no-timing
           --out ${DUET_SCENARIO_RUNS}/tip_over --set trajectory.frequency=0.1 --set trajectory.orientation_amplitude_deg=25
-          --set duration=13 --set ik.damper.omega_n=10)
+          --set duration=13 --set ik.damper.omega_n=10 --set ik.joint_limits.qdd_max=off)
 set_tests_properties(cli.tip_over_is_reported PROPERTIES PASS_REGULAR_EXPRESSION "the robot tipped over: its base leaned")
