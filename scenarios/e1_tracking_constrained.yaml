@@ -21,6 +21,10 @@ ik:
     position: 0.015                # m, Δd_p on x, y, z
     orientation_deg: 2             # Δd_o on x, y, z
   damper: {omega_n: 20, xi: 1}     # Table II; also used for the joint limits (32)-(33)
+  # duet's: |q̈| ≤ 30 rad/s², far above what the sine needs (it never binds at 0.01 Hz); at 0.1 Hz
+  # it stops the reference's 100-415 rad/s² swings at the band's edge, which the plant cannot follow
+  # (docs/fidelity.md, "The acceleration cap")
+  joint_limits: {qdd_max: 30}
   # not published; ours (docs/controller.md): critically damped PD of the task (26), ω = 20 rad/s
   gains:
     K: [400, 400, 400, 400, 400, 400]

@@ -62,10 +62,13 @@ duet_scenario_variant(e1_constrained_phase_pi2_pi4_0_amplitude_04 e1_tracking_co
 duet_scenario_variant(e1_constrained_omega_150_01hz e1_tracking_constrained.yaml
   stabilizer.omega=150 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13)
 duet_scenario_variant(e1_constrained_omega_30 e1_tracking_constrained.yaml stabilizer.omega=30)
-# ω = 30 on the fast sine, at 2° and at 3 mm / 0.5°: kept since the |q̈| cap (docs/fidelity.md,
-# "The acceleration cap"; without it rx + 0.23°, and 1.29 mm / 0.79° at 3 mm / 0.5°)
+# ω = 30 on the fast sine, at 2°, with phases [π/4, π/8, π/2] and at 3 mm / 0.5°: kept since the |q̈|
+# cap (docs/fidelity.md, "The acceleration cap"; without it rx + 0.23°, rz + 0.22°, 1.29 mm / 0.79°)
 duet_scenario_variant(e1_constrained_omega_30_01hz e1_tracking_constrained.yaml
   stabilizer.omega=30 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13)
+duet_scenario_variant(e1_constrained_omega_30_01hz_phase e1_tracking_constrained.yaml
+  stabilizer.omega=30 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13
+  "trajectory.phase=[0.78539816, 0.39269908, 1.57079633]")
 duet_scenario_variant(e1_constrained_omega_30_01hz_3mm_05deg e1_tracking_constrained.yaml
   stabilizer.omega=30 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13
   ik.tolerance.position=0.003 ik.tolerance.orientation_deg=0.5)

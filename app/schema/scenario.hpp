@@ -68,8 +68,8 @@ struct Expectation {
   std::string where;     // file:line:column
 };
 
-// The IK settings a scenario starts from: core's defaults, except the T-N headroom, the joint-limit
-// margin and the |q̈| cap. A scenario runs
+// The IK settings a scenario starts from: core's defaults, except the T-N headroom and the joint-limit
+// margin. A scenario runs
 // the plant under the torque stabilizer, whose feedback needs the torque the QP leaves it
 // (docs/controller.md, "Torque headroom"): 0.15. Core's 0 is the paper's curve, which the IK's own
 // tests and `duet bench cycle` measure.
@@ -77,7 +77,6 @@ inline ik::IKSettings scenario_ik_defaults() {
   ik::IKSettings s;
   s.tn_headroom = 0.15;
   s.joint_limit_margin = 0.002;  // rad: the plant's tracking error at the limits (docs/fidelity.md)
-  s.qdd_max = 30.0;  // rad/s²: the reference's joint accelerations within what the plant follows (docs/fidelity.md)
   return s;
 }
 

@@ -150,24 +150,22 @@ TEST(SettingsTable, TheTrackingMarginOverOmegaJoinsTheBandMargin) {
   EXPECT_EQ(error_of(kBase, {"stabilizer.omega=30", "ik.tolerance.orientation_deg=1.2", "ik.tracking_margin=[0, 0, 0, 0, 0.3, 0]"}), "");
 }
 
-TEST(SettingsTable, DefaultsAreCoresButTheScenariosHeadroomMarginAndAccelerationCap) {
+TEST(SettingsTable, DefaultsAreCoresButTheScenariosHeadroomAndMargin) {
   const Scenario s = load_scenario(kBase);
   const ik::IKSettings core;
   EXPECT_EQ(core.tn_headroom, 0.0);
   EXPECT_EQ(s.ik.tn_headroom, 0.15);
   EXPECT_EQ(core.joint_limit_margin, 0.0);
   EXPECT_EQ(s.ik.joint_limit_margin, 0.002);
-  EXPECT_TRUE(std::isinf(core.qdd_max));
-  EXPECT_EQ(s.ik.qdd_max, 30.0);
   ik::IKSettings same = s.ik;
   same.tn_headroom = core.tn_headroom;
-  same.qdd_max = core.qdd_max;
   EXPECT_EQ(same.omega_n, core.omega_n);
   EXPECT_EQ(same.delta_d, core.delta_d);
   EXPECT_EQ(same.K, core.K);
   EXPECT_EQ(same.W1_primary, core.W1_primary);
   EXPECT_EQ(same.spring_k, core.spring_k);
   EXPECT_EQ(same.joint_omega_n, core.joint_omega_n);
+  EXPECT_EQ(same.qdd_max, core.qdd_max);
   EXPECT_EQ(same.tn_knee, core.tn_knee);
   EXPECT_EQ(same.slack_weight, core.slack_weight);
 }
