@@ -51,6 +51,7 @@ class ForwardSignals {
   ForwardSignals() {
     struct sigaction sa {};
     sa.sa_handler = forward_signal;
+    sa.sa_flags = SA_RESTART;  // the reads of the child's output and waitpid go on
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old_int_);
     sigaction(SIGTERM, &sa, &old_term_);
@@ -88,7 +89,10 @@ int spawn_wait(const std::vector<std::string>& args, std::string* out) {
   g_child_signal = 0;
   ForwardSignals forward;
   const int err = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  if (err == 0) g_child = pid;
+  if (err == 0) {
+    g_child = pid;
+    if (const int sig = g_child_signal) kill(pid, sig);  // one that came during the spawn
+  }
   posix_spawn_file_actions_destroy(&actions);
   if (out) close(fds[1]);
   if (err != 0) {

@@ -196,6 +196,52 @@ void check_band_margins(const YamlReader& r, const Scenario& s) {
   }
 }
 
+// the node of a dotted key ("ik.damper.omega_n") where the file (or a --set) gives it, else null
+YAML::Node node_of(const YamlReader& r, const std::string& key) {
+  YAML::Node n;
+  n.reset(r.root());  // (reset rebinds; operator= would write into the tree)
+  std::size_t from = 0;
+  for (std::size_t dot; n && n.IsMap(); from = dot + 1) {
+    dot = key.find('.', from);
+    const YAML::Node child = n[key.substr(from, dot - from)];
+    n.reset(child);
+    if (dot == std::string::npos) return n;
+  }
+  return YAML::Node();
+}
+
+// the products of a rate and the controller period that the IK needs below 1 (the paper: ω_n at
+// most a tenth of the sampling rate), and an objective that stays positive definite; named by the
+// key the file gives, else by control.dt
+void check_ik_rates(const YamlReader& r, const Scenario& s) {
+  const double dt = s.ik.dt;
+  const struct {
+    const char* key;
+    double rate;
+    bool ok;
+  } rates[] = {
+      {"ik.damper.omega_n", s.ik.omega_n, s.ik.omega_n * dt < 1.0},
+      {"ik.joint_limits.omega_n", s.ik.joint_omega_n, s.ik.joint_omega_n * dt < 1.0},
+      {"ik.self_collision.omega_n", s.ik.self_collision.omega_n, s.ik.self_collision.omega_n * dt < 1.0},
+      {"ik.velocity_box.gain", s.ik.velocity_box_gain, s.ik.velocity_box_gain * dt <= 1.0},
+  };
+  for (const auto& x : rates) {
+    if (x.ok) continue;
+    const YAML::Node at = node_of(r, x.key);
+    std::ostringstream what;
+    what << x.rate << " 1/s at control.dt = " << dt << " s: " << x.key << " times control.dt must be "
+         << (std::string(x.key) == "ik.velocity_box.gain" ? "<= 1" : "< 1 (the paper: at most a tenth of the sampling rate)");
+    if (at) r.fail(at, x.key, what.str());
+    const YAML::Node dt_node = node_of(r, "control.dt");
+    r.fail(dt_node ? dt_node : r.root(), "control.dt", what.str());
+  }
+  if (!(s.ik.W2 + s.ik.W3 > 0.0)) {
+    const YAML::Node at = node_of(r, "ik.weights.smoothing");
+    r.fail(at ? at : r.root(), "ik.weights.smoothing",
+           "ik.weights.smoothing and ik.weights.posture are both 0: the QP's Hessian needs one of them > 0");
+  }
+}
+
 void check_phase_end(const YamlReader& r, const YAML::Node& phase, const std::string& path, double end,
                      double duration, const YAML::Node& last, std::size_t last_index) {
   const auto fail = [&](const std::string& what) {
@@ -287,6 +333,7 @@ Scenario read_scenario(const std::string& path, const std::vector<std::string>& 
   }
 
   check_band_margins(r, s);
+  check_ik_rates(r, s);
 
   if (const YAML::Node t = root["trajectory"]) s.trajectory = read_generator(r, t, "trajectory", false, base_dir);
 

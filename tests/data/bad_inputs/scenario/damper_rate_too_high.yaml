@@ -1,0 +1,3 @@
+duration: 5
+ik:
+  damper: {omega_n: 2000, xi: 1}
