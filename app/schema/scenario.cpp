@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <limits>
 #include <sstream>
-#include <sstream>
 
 namespace duet::app {
 namespace {
@@ -168,34 +167,6 @@ std::string seconds(double t, int digits = 10) {
   return s.str();
 }
 
-constexpr double kShortestPhase = 1e-3;  // s, the least `duration` of a phase
-
-// A phase that is not the last ends at `end`: before the scenario's duration by at least the
-// shortest phase, which the last one then lasts at least (so the resolved scenario, which writes
-// the last phase's duration, reads back). Times within kTimeTol of each other are the same time:
-// sums of durations carry rounding (0.1 + 0.2 is 0.30000000000000004).
-constexpr double kTimeTol = 1e-9;  // s
-// the band's rows keep band_margin + tracking_margin / ω inside the band on each side: less than half
-// the tolerance, per axis, or no motion is left inside it
-void check_band_margins(const YamlReader& r, const Scenario& s) {
-  const char* axes[6] = {"x", "y", "z", "rx", "ry", "rz"};
-  const YAML::Node ik = r.root()["ik"];
-  const YAML::Node node = ik && ik["tracking_margin"] ? ik["tracking_margin"] : ik && ik["band_margin"] ? ik["band_margin"] : r.root();
-  if (s.stabilizer_omega <= 0.0 && (s.tracking_margin.array() > 0.0).any())
-    r.fail(node, "ik.tracking_margin", "needs stabilizer.omega > 0 (the margin is tracking_margin / stabilizer.omega)");
-  const Vector6d m = s.ik_settings().band_margin;
-  for (int i = 0; i < 6; ++i) {
-    if (2.0 * m[i] < s.ik.delta_d[i]) continue;
-    const double scale = i < 3 ? 1.0 : 180.0 / M_PI;
-    std::ostringstream what;
-    what << "on " << axes[i] << " the band's rows would keep " << m[i] * scale << (i < 3 ? " m" : " deg")
-         << " inside a tolerance of " << s.ik.delta_d[i] * scale << (i < 3 ? " m" : " deg")
-         << " (ik.band_margin + ik.tracking_margin / stabilizer.omega must be under half the tolerance): "
-            "lower ik.tracking_margin, raise stabilizer.omega or widen ik.tolerance";
-    r.fail(node, ik && ik["tracking_margin"] ? "ik.tracking_margin" : "ik.band_margin", what.str());
-  }
-}
-
 // the node of a dotted key ("ik.damper.omega_n") where the file (or a --set) gives it, else null
 YAML::Node node_of(const YamlReader& r, const std::string& key) {
   YAML::Node n;
@@ -208,6 +179,27 @@ YAML::Node node_of(const YamlReader& r, const std::string& key) {
     if (dot == std::string::npos) return n;
   }
   return YAML::Node();
+}
+
+// the band's rows keep band_margin + tracking_margin / ω inside the band on each side: less than half
+// the tolerance, per axis, or no motion is left inside it
+void check_band_margins(const YamlReader& r, const Scenario& s) {
+  const char* axes[6] = {"x", "y", "z", "rx", "ry", "rz"};
+  const YAML::Node tracking = node_of(r, "ik.tracking_margin"), band = node_of(r, "ik.band_margin");
+  const YAML::Node node = tracking ? tracking : band ? band : r.root();
+  if (s.stabilizer_omega <= 0.0 && (s.tracking_margin.array() > 0.0).any())
+    r.fail(node, "ik.tracking_margin", "needs stabilizer.omega > 0 (the margin is tracking_margin / stabilizer.omega)");
+  const Vector6d m = s.ik_settings().band_margin;
+  for (int i = 0; i < 6; ++i) {
+    if (2.0 * m[i] < s.ik.delta_d[i]) continue;
+    const double scale = i < 3 ? 1.0 : 180.0 / M_PI;
+    std::ostringstream what;
+    what << "on " << axes[i] << " the band's rows would keep " << m[i] * scale << (i < 3 ? " m" : " deg")
+         << " inside a tolerance of " << s.ik.delta_d[i] * scale << (i < 3 ? " m" : " deg")
+         << " (ik.band_margin + ik.tracking_margin / stabilizer.omega must be under half the tolerance): "
+            "lower ik.tracking_margin, raise stabilizer.omega or widen ik.tolerance";
+    r.fail(node, tracking ? "ik.tracking_margin" : "ik.band_margin", what.str());
+  }
 }
 
 // the products of a rate and the controller period that the IK needs below 1 (the paper: ω_n at
@@ -241,6 +233,14 @@ void check_ik_rates(const YamlReader& r, const Scenario& s) {
            "ik.weights.smoothing and ik.weights.posture are both 0: the QP's Hessian needs one of them > 0");
   }
 }
+
+constexpr double kShortestPhase = 1e-3;  // s, the least `duration` of a phase
+
+// A phase that is not the last ends at `end`: before the scenario's duration by at least the
+// shortest phase, which the last one then lasts at least (so the resolved scenario, which writes
+// the last phase's duration, reads back). Times within kTimeTol of each other are the same time:
+// sums of durations carry rounding (0.1 + 0.2 is 0.30000000000000004).
+constexpr double kTimeTol = 1e-9;  // s
 
 void check_phase_end(const YamlReader& r, const YAML::Node& phase, const std::string& path, double end,
                      double duration, const YAML::Node& last, std::size_t last_index) {
