@@ -327,9 +327,8 @@ Scenario read_scenario(const std::string& path, const std::vector<std::string>& 
   s.name = std::filesystem::path(path).stem().string();
   read_settings(r, {"trajectory", "phases", "object", "faults", "expect"}, s);
   if (const auto& sc = s.ik.self_collision; !(sc.influence_distance > sc.safety_distance)) {
-    const YAML::Node ik = root["ik"];
-    const YAML::Node node = ik && ik["self_collision"] ? ik["self_collision"] : root;
-    r.fail(node, "ik.self_collision", "influence_distance must be greater than safety_distance");
+    const YAML::Node node = node_of(r, "ik.self_collision");
+    r.fail(node ? node : root, "ik.self_collision", "influence_distance must be greater than safety_distance");
   }
 
   check_band_margins(r, s);
