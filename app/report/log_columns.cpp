@@ -67,6 +67,15 @@ std::vector<LogColumns> log_columns(const LogLayout& layout) {
     for (const std::string& j : layout.qp_joints) qd.names.push_back("qd_" + j);
     t.push_back(std::move(qd));
   }
+  if (layout.joint_positions) {
+    LogColumns q{{}, [](R r, L log) {
+                   log.values(r.q_ref);
+                   log.values(r.q_plant);
+                 }};
+    for (const char* prefix : {"qref_", "q_"})
+      for (const std::string& j : layout.qp_joints) q.names.push_back(prefix + j);
+    t.push_back(std::move(q));
+  }
   if (layout.object)
     t.push_back({{"obj_force", "obj_force_raw", "obj_displacement", "obj_grasped", "obj_slack", "obj_torn",
                   "obj_dropped"},

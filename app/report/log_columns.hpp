@@ -13,6 +13,9 @@
 //   qp_solve_us, cycle_us                        wall clock (only with timing)
 //   fault, reaction                              FaultBit flags, Reaction
 //   tau_<joint>                                  the stabilizer's torque per QP joint
+//   qd_<joint>                                   the plant's joint speed (only with joint_speeds)
+//   qref_<joint>, q_<joint>                      the reference's and the plant's joint position (only
+//                                                with joint_positions)
 //   obj_*                                        the scene object's figures (only with an object)
 
 #include <string>
@@ -34,6 +37,7 @@ struct LogLayout {
   bool object = false;                 // the obj_* columns
   bool self_collision = false;         // the sc_* columns
   bool joint_speeds = false;           // the qd_<joint> columns
+  bool joint_positions = false;        // the qref_<joint>, q_<joint> columns
 };
 
 // the table of log.csv's columns for `layout`

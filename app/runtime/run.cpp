@@ -127,7 +127,8 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   write_text(out / "scenario.yaml", s.resolved_yaml());
   RunLog log;
   log.open((out / "log.csv").string(), {robot.qp_joints, opt.timing, loop.object() != nullptr,
-                                        loop.self_collision() != nullptr, s.log_joint_speeds});
+                                        loop.self_collision() != nullptr, s.log_joint_speeds,
+                                        s.log_joint_positions});
   FrameScheduler frames(opt.render, out, robot.plant, robot.qp_set, s.duration, opt.quiet);
   RunMetrics metrics(metrics_setup(s, robot, loop), s.faults);
   frames.set_pair_names(metrics.setup().self_collision_pairs);

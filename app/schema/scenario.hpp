@@ -123,6 +123,7 @@ struct Scenario {
   // log
   int log_every = 1;
   bool log_joint_speeds = false;  // qd_<joint> columns: the plant's QP joint speeds
+  bool log_joint_positions = false;  // qref_<joint>, q_<joint> columns: the reference's and the plant's
 
   std::vector<Expectation> expect;
 

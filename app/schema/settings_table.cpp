@@ -365,6 +365,9 @@ std::vector<Setting> qp_and_other_rows() {
       flag("log.joint_speeds", [](Scenario& s) { return &s.log_joint_speeds; },
            "add the plant's QP joint speeds (qd_<joint>, rad/s) to log.csv: the report then draws each torque "
            "against the T-N curve at that speed"),
+      flag("log.joint_positions", [](Scenario& s) { return &s.log_joint_positions; },
+           "add the reference's and the plant's QP joint positions (qref_<joint>, q_<joint>, rad) to log.csv: "
+           "each joint's tracking error and its distance to its limits"),
   };
 }
 
