@@ -1,6 +1,7 @@
 #include "closed_loop.hpp"
 
 #include "collision_spec.hpp"
+#include "duet/ik/balance.hpp"
 #include "duet/ik/measured_pose.hpp"
 #include "duet/ik/self_collision.hpp"
 #include "paths.hpp"
@@ -46,10 +47,12 @@ std::unique_ptr<collision::CollisionModel> load_self_collision(const Scenario& s
   }
 }
 
-// the IK's blocks beyond the built-in ones: the self-collision rows when enabled at set-up
+// the IK's blocks beyond the built-in ones: the self-collision and the balance rows when enabled at
+// set-up
 ik::ConstraintBlocks extra_blocks(const Scenario& s, const RobotModel& model, const collision::CollisionModel* cm) {
   ik::ConstraintBlocks blocks;
   if (s.ik.self_collision.enabled) blocks.push_back(std::make_unique<ik::SelfCollisionBlock>(model, *cm));
+  if (s.ik.balance.enabled) blocks.push_back(std::make_unique<ik::BalanceBlock>(model));
   return blocks;
 }
 

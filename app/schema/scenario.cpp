@@ -1,6 +1,7 @@
 #include "scenario.hpp"
 
 #include "object_spec.hpp"
+#include "duet/ik/balance.hpp"
 #include "duet/pose_generator.hpp"
 #include "paths.hpp"
 #include "home_pose.hpp"
@@ -333,6 +334,11 @@ Scenario read_scenario(const std::string& path, const std::vector<std::string>& 
 
   check_band_margins(r, s);
   check_ik_rates(r, s);
+  if (const std::string polygon = ik::support_polygon_error(s.ik.balance.support, s.ik.balance.margin); !polygon.empty()) {
+    const YAML::Node support = node_of(r, "ik.balance.support"), margin = node_of(r, "ik.balance.margin");
+    const YAML::Node node = support ? support : margin ? margin : root;
+    r.fail(node, support || !margin ? "ik.balance.support" : "ik.balance.margin", polygon);
+  }
 
   if (const YAML::Node t = root["trajectory"]) s.trajectory = read_generator(r, t, "trajectory", false, base_dir);
 

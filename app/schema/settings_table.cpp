@@ -57,9 +57,12 @@ Setting numbers(const char* key, int n, Doubles at, double min, double max, cons
     } else if (n == 3) {
       Eigen::Map<Vector3d> m(v);
       m = *r.vector<3>(parent, path, k, min, max) * scale;
-    } else {
+    } else if (n == 6) {
       Eigen::Map<Vector6d> m(v);
       m = *r.vector<6>(parent, path, k, min, max) * scale;
+    } else {
+      Eigen::Map<Eigen::Matrix<double, 8, 1>> m(v);
+      m = *r.vector<8>(parent, path, k, min, max) * scale;
     }
   };
   st.emit = [=](YAML::Emitter& out, const Scenario& s) {
@@ -320,6 +323,14 @@ std::vector<Setting> ik_constraint_rows() {
               "rad/s", "ω_n of the self-collision damper"),
       numbers("ik.self_collision.xi", 1, [](Scenario& s) { return &s.ik.self_collision.xi; }, 1.0, 100.0, "",
               "ξ of the self-collision damper"),
+      flag("ik.balance.enabled", [](Scenario& s) { return &s.ik.balance.enabled; },
+           "balance rows: the centre of pressure of the ground's wrench on the base, for the reference's q̈, kept "
+           "inside the support polygon (docs/controller.md \"Balance\")"),
+      numbers("ik.balance.margin", 1, [](Scenario& s) { return &s.ik.balance.margin; }, 0.0, 1.0, "m",
+              "the centre of pressure keeps this far inside every edge of the support polygon"),
+      numbers("ik.balance.support", 8, [](Scenario& s) { return s.ik.balance.support.data(); }, -10.0, 10.0, "m",
+              "the support polygon on the floor, in the base frame: four vertices [x0, y0, ..., x3, y3], "
+              "counter-clockwise, convex (a vertex repeated for a triangle); duet's casters and wheels"),
       numbers("ik.velocity_box.gain", 1, [](Scenario& s) { return &s.ik.velocity_box_gain; }, 1e-3, 1e3, "1/s",
               "velocity_box: λ of −λ(d − d_low) ≤ ḋ ≤ λ(d_high − d); λ dt <= 1"),
       numbers("ik.nullspace.damping", 1, [](Scenario& s) { return &s.ik.dls_damping; }, 1e-6, 10.0, "",

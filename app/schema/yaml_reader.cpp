@@ -416,5 +416,7 @@ template std::optional<Eigen::Matrix<double, 3, 1>> YamlReader::vector<3>(const 
                                                                           const char*, double, double) const;
 template std::optional<Eigen::Matrix<double, 6, 1>> YamlReader::vector<6>(const YAML::Node&, const std::string&,
                                                                           const char*, double, double) const;
+template std::optional<Eigen::Matrix<double, 8, 1>> YamlReader::vector<8>(const YAML::Node&, const std::string&,
+                                                                          const char*, double, double) const;
 
 }  // namespace duet::app

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "duet/error.hpp"
+#include "duet/ik/balance.hpp"
 #include "duet/ik/bimanual_ik.hpp"
 #include "duet/ik/measured_pose.hpp"
 #include "duet/so3.hpp"
@@ -133,6 +134,9 @@ void BimanualIK::validate(const IKSettings& s) const {
           "needs 0 <= safety_distance < influence_distance");
   require(sc.omega_n > 0.0 && sc.xi > 0.0 && sc.omega_n * s.dt < 1.0, "self_collision.omega_n/xi",
           "must be > 0 with omega_n dt < 1");
+  require(s.balance.margin >= 0.0 && std::isfinite(s.balance.margin), "balance.margin", "must be >= 0 and finite");
+  if (const std::string polygon = support_polygon_error(s.balance.support, s.balance.margin); !polygon.empty())
+    throw InputError(where, "balance.support", polygon);
   require(s.frame_primary == settings_.frame_primary && s.frame_secondary == settings_.frame_secondary, "frames",
           "the hand frames are fixed at construction");
 }

@@ -291,4 +291,20 @@ void rnea(const RobotModel& model, RobotData& data, const Eigen::Ref<const Vecto
   rnea_pass(model, data, q, v, a.data(), data.tau);
 }
 
+void base_wrench(const RobotModel& model, RobotData& data, const Eigen::Ref<const VectorXd>& q,
+                 const Eigen::Ref<const VectorXd>& v, Eigen::Ref<Matrix6Xd> A, Eigen::Ref<Vector6d> b) {
+  assert(A.cols() == model.nv());
+  crba(model, data, q);                  // the subtrees' composite inertias Ycrb
+  nonlinear_effects(model, data, q, v);  // f: each subtree's force at q̈ = 0, gravity as a base acceleration
+  const auto& bodies = model.bodies();
+  const RobotModel::Body& root = model.root();
+  const Vector3d weight = -root.mass * model.gravity;
+  b.head<3>() = weight;
+  b.tail<3>() = root.c_B.cross(weight);
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    if (bodies[i].parent < 0) b += data.f[i];
+    A.col(bodies[i].idx_v) = apply(data.Ycrb[i], data.S[i]);  // ∂f/∂q̈_j = Ycrb_j S_j
+  }
+}
+
 }  // namespace duet

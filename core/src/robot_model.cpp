@@ -240,6 +240,13 @@ RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector
   model.damping_.setZero(nv);
   model.friction_.setZero(nv);
 
+  model.root_.c_B.setZero();
+  model.root_.I_C_B.setZero();
+  model.root_.R_PJ.setIdentity();
+  model.root_.p_PJ.setZero();
+  model.root_.axis_J.setZero();
+  model.root_.axis_P.setZero();
+
   // ---- depth-first walk: each link gets (body, X_BL); active joints open new bodies ----
   struct Visit {
     urdf::LinkConstSharedPtr link;
@@ -258,13 +265,14 @@ RobotModel RobotModel::from_urdf(const std::string& urdf_path, const std::vector
     model.frames_.push_back({link.name, visit.body, visit.X_BL.R, visit.X_BL.p, visit.parent_frame});
     add_collision_shapes(link, frame, model.shapes_);
 
-    if (link.inertial && visit.body >= 0) {
+    if (link.inertial) {
       // inertia given in the <inertial> frame; into the body: I_B = R I Rᵀ about the centre
       const urdf::Inertial& in = *link.inertial;
       const Transform X_BI = visit.X_BL * to_transform(in.origin);
       Matrix3d I_I;
       I_I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-      add_inertia(model.bodies_[visit.body], in.mass, X_BI.p, X_BI.R * I_I * X_BI.R.transpose());
+      RobotModel::Body& body = visit.body >= 0 ? model.bodies_[visit.body] : model.root_;
+      add_inertia(body, in.mass, X_BI.p, X_BI.R * I_I * X_BI.R.transpose());
     }
 
     // children pushed in reverse so that the walk visits them in the file's order

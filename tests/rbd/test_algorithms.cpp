@@ -181,6 +181,61 @@ TEST_P(Algorithms, GravityTorqueIsPotentialEnergyGradient) {
   }
 }
 
+// The base wrench A q̈ + b is the rate of the robot's spatial momentum about W's origin plus its
+// weight's wrench (the root's included): a second implementation from the frames, the momentum
+// differentiated centrally along q(t) = q + vt + ½q̈t².
+TEST_P(Algorithms, BaseWrenchIsTheRateOfMomentumPlusTheWeight) {
+  const RobotModel m = model();
+  RobotData data(m);
+  RandomState rs(18);
+  const Vector3d g_up = -m.gravity;
+  auto momentum = [&](const VectorXd& q, const VectorXd& v) {
+    forward_kinematics(m, data, q, v);
+    Vector6d h = Vector6d::Zero();
+    for (const auto& body : m.bodies()) {
+      const int f = m.frame_id(body.link);
+      const Isometry3d& X = frame_pose(m, data, f);
+      const Vector6d V = frame_velocity(m, data, f);
+      const Vector3d c = X * body.c_B, w = V.tail<3>();
+      const Vector3d p = body.mass * (V.head<3>() + w.cross(c - X.translation()));
+      h.head<3>() += p;
+      h.tail<3>() += c.cross(p) + X.linear() * body.I_C_B * X.linear().transpose() * w;
+    }
+    return h;
+  };
+  auto weight = [&](const VectorXd& q) {
+    forward_kinematics(m, data, q, VectorXd::Zero(m.nv()));
+    Vector6d w;
+    w << m.root().mass * g_up, m.root().c_B.cross(m.root().mass * g_up);
+    for (const auto& body : m.bodies()) {
+      const Vector3d c = frame_pose(m, data, m.frame_id(body.link)) * body.c_B;
+      w.head<3>() += body.mass * g_up;
+      w.tail<3>() += c.cross(body.mass * g_up);
+    }
+    return w;
+  };
+  const double dt = 1e-6;
+  Matrix6Xd A(6, m.nv());
+  Vector6d b;
+  double worst = 0.0;
+  for (int sample = 0; sample < 20; ++sample) {
+    const VectorXd q = rs.q(m), v = rs.vec(m.nv()), a = rs.vec(m.nv());
+    base_wrench(m, data, q, v, A, b);
+    const Vector6d f = A * a + b;
+    const Vector6d rate = (momentum(q + dt * v + 0.5 * dt * dt * a, v + dt * a) -
+                           momentum(q - dt * v + 0.5 * dt * dt * a, v - dt * a)) / (2 * dt);
+    const Vector6d expected = rate + weight(q);
+    worst = std::max(worst, (f - expected).cwiseAbs().maxCoeff() / (1.0 + expected.norm()));
+    // after the call data.M and data.h are crba's and nonlinear_effects' at (q, v)
+    RobotData fresh(m);
+    crba(m, fresh, q);
+    nonlinear_effects(m, fresh, q, v);
+    EXPECT_EQ((data.M - fresh.M).norm(), 0.0);
+    EXPECT_EQ((data.h - fresh.h).norm(), 0.0);
+  }
+  EXPECT_LT(worst, 1e-9);  // observed 4.2e-12
+}
+
 // The controller's order: forward_kinematics, then crba and nonlinear_effects, then the frames.
 // The dynamics must leave the kinematics' results alone, and a new q must be placed anew.
 TEST_P(Algorithms, FrameResultsSurviveDynamicsAndNewConfigurationsArePlaced) {
@@ -262,6 +317,17 @@ TEST(ReducedTree, LinksBeforeFirstActiveJointAreFixedToWorld) {
   Matrix6Xd J = Matrix6Xd::Constant(6, m.nv(), 1.0);
   frame_jacobian(m, data, m.frame_id("base"), J);
   EXPECT_EQ(J.norm(), 0.0);
+}
+
+// the links before the first active joint are the root's inertia: tree.urdf's pedestal, 10 kg with
+// its centre 0.2 m up its own z axis
+TEST(ReducedTree, TheRootsInertiaIsTheLinksFixedToWorld) {
+  const RobotModel m = test::tree_model();
+  RobotData data(m);
+  forward_kinematics(m, data, VectorXd::Zero(m.nv()), VectorXd::Zero(m.nv()));
+  const Isometry3d& X_WP = frame_pose(m, data, m.frame_id("pedestal"));
+  EXPECT_DOUBLE_EQ(m.root().mass, 10.0);
+  EXPECT_LT((m.root().c_B - X_WP * Vector3d(0.0, 0.0, 0.2)).norm(), 1e-15);
 }
 
 TEST(ReducedTree, LimitsComeFromTheUrdf) {

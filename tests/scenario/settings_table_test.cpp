@@ -101,8 +101,14 @@ TEST(SettingsTable, KeysReachCoresSettingsInItsUnits) {
                                            "ik.slack_weight=1e5", "ik.hold_damping=5", "ik.band_margin=2e-5",
                                            "ik.posture.kp=9", "ik.posture.kd=6", "ik.qp.max_iterations=77",
                                            "ik.qp.float_scan=false", "ik.drift=numerical", "ik.mode=task",
-                                           "ik.torque_speed.include_bias=false", "ik.weights.task=2"});
+                                           "ik.torque_speed.include_bias=false", "ik.weights.task=2",
+                                           "ik.balance.margin=0.01", "ik.balance.support=[0.3, 0, 0, 0.2, -0.1, 0, 0, -0.2]"});
   EXPECT_EQ(s.ik.dt, 0.002);
+  EXPECT_EQ(s.ik.balance.margin, 0.01);
+  EXPECT_EQ(s.ik.balance.support(0, 0), 0.3);   // vertex 0's x
+  EXPECT_EQ(s.ik.balance.support(1, 1), 0.2);   // vertex 1's y
+  EXPECT_EQ(s.ik.balance.support(0, 2), -0.1);  // vertex 2's x
+  EXPECT_EQ(s.ik.balance.support(1, 3), -0.2);  // vertex 3's y
   EXPECT_DOUBLE_EQ(s.ik.delta_d[3], 1.0 * M_PI / 180.0);
   EXPECT_DOUBLE_EQ(s.ik.delta_d[5], 3.0 * M_PI / 180.0);
   EXPECT_EQ(s.ik.delta_d[0], 0.015);  // position untouched

@@ -93,6 +93,9 @@ class RobotModel {
   };
   const std::vector<Body>& bodies() const { return bodies_; }
   const std::vector<Frame>& frames() const { return frames_; }
+  // the links fixed to W (the base and what is held on it, e.g. the wheels) merged into one inertia:
+  // mass, centre of mass in W (c_B) and inertia about it; parent and joint fields unused
+  const Body& root() const { return root_; }
   const std::vector<Shape>& collision_shapes() const { return shapes_; }  // in the file's link order
   const std::string& urdf_path() const { return urdf_path_; }
 
@@ -101,6 +104,7 @@ class RobotModel {
   std::string urdf_path_;
   std::vector<std::string> joint_names_;
   std::vector<Body> bodies_;
+  Body root_;
   std::vector<Frame> frames_;
   std::vector<Shape> shapes_;
   std::map<std::string, int> frame_ids_;
@@ -163,5 +167,12 @@ void nonlinear_effects(const RobotModel& model, RobotData& data, const Eigen::Re
 // τ = M(q) a + h(q, v) by RNEA, into data.tau.
 void rnea(const RobotModel& model, RobotData& data, const Eigen::Ref<const VectorXd>& q,
           const Eigen::Ref<const VectorXd>& v, const Eigen::Ref<const VectorXd>& a);
+// The wrench [force; moment about W's origin] (in W) that the root must receive from outside (the
+// ground, through the base) to stay still while the joints move with (q, v, q̈): A q̈ + b, gravity
+// and the root's own weight included (docs/controller.md "Balance"). A's column j is the composite
+// inertia of joint j's subtree times S_j; b is RNEA's root force at q̈ = 0 plus the root's weight.
+// Runs crba and nonlinear_effects (data.M, data.h are theirs afterwards). Allocates nothing.
+void base_wrench(const RobotModel& model, RobotData& data, const Eigen::Ref<const VectorXd>& q,
+                 const Eigen::Ref<const VectorXd>& v, Eigen::Ref<Matrix6Xd> A, Eigen::Ref<Vector6d> b);
 
 }  // namespace duet

@@ -145,6 +145,18 @@ struct IKSettings {
     double omega_n = 20.0, xi = 1.0;  // rad/s, 1
   } self_collision;
 
+  // balance rows (balance.hpp; docs/controller.md "Balance"): the centre of pressure of the wrench
+  // the ground must give the base, for the reference's q̈, kept `margin` inside the support polygon;
+  // the block is present only when the IK is given one (the run: when enabled at set-up)
+  struct Balance {
+    bool enabled = false;
+    double margin = 0.0;  // m, >= 0
+    // the support polygon's four vertices (x, y) in W's z = 0 plane (the floor), counter-clockwise,
+    // convex; duet's base: front caster, left wheel's outer edge, rear caster, right wheel's
+    Eigen::Matrix<double, 2, 4> support = (Eigen::Matrix<double, 2, 4>() << 0.22, 0.0, -0.22, 0.0,  //
+                                           0.0, 0.275, 0.0, -0.275).finished();
+  } balance;
+
   // infeasibility
   double slack_weight = 1e6;   // ρ: [NUMERIC] large against W1 ~ 1, small enough for the Cholesky
   double hold_damping = 20.0;  // 1/s

@@ -1,0 +1,3 @@
+duration: 5
+ik:
+  balance: {enabled: true, margin: 0.2}
