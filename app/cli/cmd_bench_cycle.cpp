@@ -16,6 +16,7 @@
 
 #include "build_info.hpp"
 #include "collision_spec.hpp"
+#include "duet/ik/balance.hpp"
 #include "duet/ik/self_collision.hpp"
 #include "commands.hpp"
 #include "cycle_workload.hpp"
@@ -33,6 +34,7 @@ struct CycleBenchOptions {
   std::string urdf = "models/duet.urdf", home = "models/home_pose.yaml";
   bool self_collision = false;  // with the self-collision rows (models/self_collision.yaml, defaults)
   std::string collision = "models/self_collision.yaml";
+  bool balance = false;  // with the balance rows (defaults of ik.balance)
   std::string method = "constrained";
 };
 
@@ -43,7 +45,7 @@ double quantile(std::vector<double>& v, double q) {
   return v[static_cast<size_t>(k)];
 }
 
-// core's IK defaults with --method and --self-collision
+// core's IK defaults with --method, --self-collision and --balance
 ik::IKSettings bench_settings(const CycleBenchOptions& o) {
   ik::IKSettings settings;
   settings.mode = ik::Mode::Constrained;
@@ -55,6 +57,7 @@ ik::IKSettings bench_settings(const CycleBenchOptions& o) {
   }
   if (!known) throw InputError("--method " + o.method, "", "'" + o.method + "' is not an ik.method");
   settings.self_collision.enabled = o.self_collision;
+  settings.balance.enabled = o.balance;
   return settings;
 }
 
@@ -75,6 +78,7 @@ void run_cycle_bench(const CycleBenchOptions& o) {
         collision::CollisionModel::from_urdf(model, read_collision_spec(data_path(o.collision).string())));
     blocks.push_back(std::make_unique<ik::SelfCollisionBlock>(model, *cm));
   }
+  if (o.balance) blocks.push_back(std::make_unique<ik::BalanceBlock>(model));
   CycleWorkload work(model, q_home, settings, 20.0, std::move(blocks));
   RobotData ref_data(model);
   const int fA = model.frame_id("r_ee"), fB = model.frame_id("l_ee");
@@ -136,6 +140,7 @@ void run_cycle_bench(const CycleBenchOptions& o) {
                               {"held", held_cycles},
                               {"max_iterations", max_iterations},
                               {"self_collision", o.self_collision},
+                              {"balance", o.balance},
                               {"self_collision_row_cycles", sc_row_cycles},
                               {"self_collision_max_rows", sc_rows_max},
                               {"goal_median_us", 20.0},
@@ -170,6 +175,7 @@ void add_bench_cycle_commands(Commands& c) {
   cmd.add_option("--home", o->home, "home pose (YAML)")->capture_default_str();
   cmd.add_flag("--self-collision", o->self_collision, "with the self-collision rows (defaults of ik.self_collision)");
   cmd.add_option("--collision", o->collision, "self-collision model (YAML)")->capture_default_str();
+  cmd.add_flag("--balance", o->balance, "with the balance rows (defaults of ik.balance)");
   cmd.callback([o] { run_cycle_bench(*o); });
 }
 

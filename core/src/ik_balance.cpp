@@ -60,8 +60,12 @@ void BalanceBlock::configure(const IKSettings& s) {
 bool BalanceBlock::active(const CycleState& state) const { return state.settings.balance.enabled; }
 
 void BalanceBlock::compute(const CycleState& state, BlockSlice out, CycleReport& /*report*/) {
-  // [F; N] = A q̈ + b: the ground's wrench on the base about W's origin (base_wrench)
-  base_wrench(state.model, state.data, state.q, state.qd, A_, b_);
+  // [F; N] = A q̈ + b: the ground's wrench on the base about W's origin (base_wrench). The T-N block,
+  // registered before this one, has run crba and nonlinear_effects on the cycle's data at (q, q̇)
+  if (state.settings.torque_speed)
+    base_wrench_from_dynamics(state.model, state.data, A_, b_);
+  else
+    base_wrench(state.model, state.data, state.q, state.qd, A_, b_);
   auto C = out.C();
   auto upper = out.upper();
   out.lower().setConstant(-std::numeric_limits<double>::infinity());

@@ -293,9 +293,14 @@ void rnea(const RobotModel& model, RobotData& data, const Eigen::Ref<const Vecto
 
 void base_wrench(const RobotModel& model, RobotData& data, const Eigen::Ref<const VectorXd>& q,
                  const Eigen::Ref<const VectorXd>& v, Eigen::Ref<Matrix6Xd> A, Eigen::Ref<Vector6d> b) {
-  assert(A.cols() == model.nv());
   crba(model, data, q);                  // the subtrees' composite inertias Ycrb
   nonlinear_effects(model, data, q, v);  // f: each subtree's force at q̈ = 0, gravity as a base acceleration
+  base_wrench_from_dynamics(model, data, A, b);
+}
+
+void base_wrench_from_dynamics(const RobotModel& model, const RobotData& data, Eigen::Ref<Matrix6Xd> A,
+                               Eigen::Ref<Vector6d> b) {
+  assert(A.cols() == model.nv());
   const auto& bodies = model.bodies();
   const RobotModel::Body& root = model.root();
   const Vector3d weight = -root.mass * model.gravity;

@@ -45,6 +45,7 @@ TEST(BalanceRows, EachRowIsTheCentreOfPressureAgainstItsEdge) {
   IKSettings settings;
   settings.balance.enabled = true;
   settings.balance.margin = 0.03;
+  settings.torque_speed = false;  // no T-N block before it: the block runs the dynamics itself
   BalanceBlock block(m);
   block.configure(settings);
   const RelativePoseKinematics kin(m, m.frame_id(settings.frame_primary), m.frame_id(settings.frame_secondary));
@@ -75,6 +76,41 @@ TEST(BalanceRows, EachRowIsTheCentreOfPressureAgainstItsEdge) {
   }
   EXPECT_GT(inside, 100);  // the draws reach both sides of the edges
   EXPECT_GT(outside, 100);
+}
+
+TEST(BalanceRows, InTheIkTheyAreTheRowsOfTheCyclesState) {
+  // in the IK the block reads the dynamics the T-N block left on the cycle's data; its rows are those
+  // of the block alone at the same reference state, which runs the dynamics itself (T-N off)
+  const RobotModel& m = duet_model();
+  IKSettings settings;
+  settings.balance.enabled = true;
+  ConstraintBlocks blocks;
+  blocks.push_back(std::make_unique<BalanceBlock>(m));
+  BimanualIK ik(m, settings, std::move(blocks));
+  ik.reset(test::home_q());
+  HandTargets h;
+  h.X_des_primary = ik.X_ref_primary();
+  h.X_des_primary.translation() += Vector3d(0.2, 0.0, -0.1);
+  for (int k = 0; k < 50; ++k) ik.step(h);  // under way: q̇_ref ≠ 0
+  const VectorXd q = ik.q_ref(), qd = ik.qd_ref();
+  ik.step(h);
+  const BlockPlace& place = ik.layout().places().back();
+  ASSERT_EQ(ik.blocks().back()->name(), "balance");
+  const qp::Problem& p = ik.problem();
+
+  IKSettings alone = settings;
+  alone.torque_speed = false;
+  BalanceBlock block(m);
+  block.configure(alone);
+  RobotData data(m);
+  const RelativePoseKinematics kin(m, m.frame_id(settings.frame_primary), m.frame_id(settings.frame_secondary));
+  forward_kinematics(m, data, q, qd);
+  qp::Problem own(m.nv(), 4);
+  CycleReport report;
+  block.compute(CycleState{m, data, q, qd, kin, alone}, BlockSlice(own, BlockPlace{BlockKind::Rows, 0, 4, -1}), report);
+  EXPECT_LT((p.C.middleRows(place.offset, 4) - own.C).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((p.u.segment(place.offset, 4) - own.u).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_GT(qd.norm(), 0.01);
 }
 
 }  // namespace

@@ -174,5 +174,8 @@ void rnea(const RobotModel& model, RobotData& data, const Eigen::Ref<const Vecto
 // Runs crba and nonlinear_effects (data.M, data.h are theirs afterwards). Allocates nothing.
 void base_wrench(const RobotModel& model, RobotData& data, const Eigen::Ref<const VectorXd>& q,
                  const Eigen::Ref<const VectorXd>& v, Eigen::Ref<Matrix6Xd> A, Eigen::Ref<Vector6d> b);
+// The same from `data` as crba(q) and nonlinear_effects(q, v) left it (nothing run on it since).
+void base_wrench_from_dynamics(const RobotModel& model, const RobotData& data, Eigen::Ref<Matrix6Xd> A,
+                               Eigen::Ref<Vector6d> b);
 
 }  // namespace duet
