@@ -23,10 +23,6 @@ ik:
   # it stops the reference's 100-415 rad/s² swings at the band's edge, which the plant cannot follow
   # (docs/fidelity.md, "The acceleration cap")
   joint_limits: {qdd_max: 30}
-  # duet's: the centre of pressure of the ground's wrench inside the base's casters and wheels, so
-  # that the base does not tip and land again, jolting the joints (it never binds at 0.01 Hz; at 0.1
-  # Hz and 0.5 m it does; docs/controller.md "Balance", docs/fidelity.md)
-  balance: {enabled: true}
   # not published; ours (docs/controller.md): critically damped PD of the task (26), ω = 20 rad/s
   gains:
     K: [400, 400, 400, 400, 400, 400]

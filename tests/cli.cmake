@@ -82,12 +82,12 @@ duet_scenario_variant(e1_constrained_omega_30_01hz_tracking_margin e1_tracking_c
   stabilizer.omega=30 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13
   "ik.tracking_margin=[0, 0, 0, 0.05, 0.05, 0.05]"
   "expect.1=relative_error.reference.max_abs <= [0.015, 0.015, 0.015, 1.905, 1.905, 1.905]")
-# the E1 map's 0.5 m, 5 mm / 1°, 0.1 Hz member (sweeps/e1_guarantee_map.yaml): without the balance rows
-# the base tips onto a caster and lands again, and the jolt takes torso_pitch 1.22 mrad past its limit
-# (docs/fidelity.md, "Balance")
-duet_scenario_variant(e1_constrained_amplitude_05_5mm_1deg_01hz e1_tracking_constrained.yaml
+# the E1 map's 0.5 m, 5 mm / 1°, 0.1 Hz member (sweeps/e1_guarantee_map.yaml) with the balance rows:
+# without them the base tips onto a caster and lands again, and the jolt takes torso_pitch 1.22 mrad
+# past its limit (docs/fidelity.md, "Balance")
+duet_scenario_variant(e1_constrained_amplitude_05_5mm_1deg_01hz_balance e1_tracking_constrained.yaml
   trajectory.position_amplitude=0.5 ik.tolerance.position=0.005 ik.tolerance.orientation_deg=1
-  trajectory.frequency=0.1 duration=13)
+  trajectory.frequency=0.1 duration=13 ik.balance.enabled=true)
 # the plant at 0.1 ms (fidelity.convergence_* runs E1 itself at the four steps)
 duet_scenario_variant(e1_constrained_plant_01ms_01hz e1_tracking_constrained.yaml
   control.substeps=10 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13)
@@ -216,14 +216,13 @@ add_test(NAME cli.sweep_slurm_matches_parallel
           ${CMAKE_SOURCE_DIR}/tests/data/sweeps/short_24.yaml ${DUET_SCENARIO_RUNS}/sweep_slurm)
 set_tests_properties(cli.sweep_slurm_matches_parallel PROPERTIES LABELS "sweep" TIMEOUT 600 SKIP_RETURN_CODE 77)
 
-# a finding kept as a test (docs/fidelity.md, "The acceleration cap"): without the |q̈| cap (and the
-# balance rows), the band
+# a finding kept as a test (docs/fidelity.md, "The acceleration cap"): without the |q̈| cap (and
+# without the balance rows, off by default), the band
 # damper at ω_n = 10, ξ = 1 on the 0.1 Hz / 25° sine tips the robot over; the run fails its plant
 # claims and its verdict says the robot fell. With the cap (the scenarios' default) the same run keeps
 # its claims: scenario.e1_constrained_damper_10_01hz
 add_test(NAME cli.tip_over_is_reported
   COMMAND $<TARGET_FILE:duet> run ${CMAKE_SOURCE_DIR}/scenarios/e1_tracking_constrained.yaml --no-timing
           --out ${DUET_SCENARIO_RUNS}/tip_over --set trajectory.frequency=0.1 --set trajectory.orientation_amplitude_deg=25
-          --set duration=13 --set ik.damper.omega_n=10 --set ik.joint_limits.qdd_max=off
-          --set ik.balance.enabled=false)
+          --set duration=13 --set ik.damper.omega_n=10 --set ik.joint_limits.qdd_max=off)
 set_tests_properties(cli.tip_over_is_reported PROPERTIES PASS_REGULAR_EXPRESSION "the robot tipped over: its base leaned")
