@@ -66,7 +66,6 @@ void BalanceBlock::compute(const CycleState& state, BlockSlice out, CycleReport&
     base_wrench_from_dynamics(state.model, state.data, A_, b_);
   else
     base_wrench(state.model, state.data, state.q, state.qd, A_, b_);
-  const double scale = b_[2] > 0.0 ? 1.0 / b_[2] : 1.0;
   auto C = out.C();
   auto upper = out.upper();
   out.lower().setConstant(-std::numeric_limits<double>::infinity());
@@ -77,10 +76,9 @@ void BalanceBlock::compute(const CycleState& state, BlockSlice out, CycleReport&
       upper[k] = std::numeric_limits<double>::infinity();
       continue;
     }
-    // −n_x N_y + n_y N_x − c F_z ≤ 0, with [F; N] = A q̈ + b, over F_z at q̈ = 0 (about the robot's
-    // weight): the row in metres of the centre of pressure, so that its slack is cheap next to the band's
-    C.row(k) = (-nx * A_.row(4) + ny * A_.row(3) - c * A_.row(2)) * scale;
-    upper[k] = -(-nx * b_[4] + ny * b_[3] - c * b_[2]) * scale;
+    // −n_x N_y + n_y N_x − c F_z ≤ 0, with [F; N] = A q̈ + b
+    C.row(k) = -nx * A_.row(4) + ny * A_.row(3) - c * A_.row(2);
+    upper[k] = -(-nx * b_[4] + ny * b_[3] - c * b_[2]);
   }
 }
 

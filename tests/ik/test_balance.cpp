@@ -37,8 +37,8 @@ TEST(SupportPolygon, ConvexCounterClockwiseWithRoomForTheMargin) {
 }
 
 TEST(BalanceRows, EachRowIsTheCentreOfPressureAgainstItsEdge) {
-  // (u_k − C_k q̈) F_z(0) / F_z(q̈) = (n_k · v_k − margin) − n_k · p(q̈): a row holds exactly when the
-  // centre of pressure of A q̈ + b is inside its edge moved in by the margin
+  // (u_k − C_k q̈) / F_z = (n_k · v_k − margin) − n_k · p(q̈): a row holds exactly when the centre of
+  // pressure of A q̈ + b is inside its edge moved in by the margin
   const RobotModel& m = duet_model();
   const int n = m.nv();
   RobotData data(m);
@@ -69,8 +69,7 @@ TEST(BalanceRows, EachRowIsTheCentreOfPressureAgainstItsEdge) {
       const Eigen::Vector2d nk = block.normals().col(k);
       EXPECT_NEAR(nk.norm(), 1.0, 1e-15);
       const double inside_by = block.offsets()[k] - nk.dot(cop);
-      // the row is divided by F_z at q̈ = 0
-      EXPECT_NEAR((p.u[k] - p.C.row(k).dot(qdd)) * b[2] / f[2], inside_by, 1e-9);
+      EXPECT_NEAR((p.u[k] - p.C.row(k).dot(qdd)) / f[2], inside_by, 1e-9);
       EXPECT_EQ(p.l[k], -std::numeric_limits<double>::infinity());
       (inside_by >= 0.0 ? inside : outside) += 1;
     }

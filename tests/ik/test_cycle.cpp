@@ -12,6 +12,7 @@
 #include "duet/actuator.hpp"
 #include "duet/control/stabilizer.hpp"
 #include "duet/error.hpp"
+#include "duet/ik/balance.hpp"
 #include "duet/ik/bimanual_ik.hpp"
 #include "duet/ik/self_collision.hpp"
 #include "duet/so3.hpp"
@@ -45,9 +46,9 @@ HandTargets circle(const Isometry3d& X_home, double t, double radius) {
 
 TEST(Cycle, CycleDoesNotAllocate) {
   const RobotModel& m = duet_model();
-  // the analytic and the numerical drift, and the analytic one with the self-collision rows (a wide
-  // influence distance: every cycle fills them)
-  for (int variant = 0; variant < 3; ++variant) {
+  // the analytic and the numerical drift, the analytic one with the self-collision rows (a wide
+  // influence distance: every cycle fills them), and with the balance rows
+  for (int variant = 0; variant < 4; ++variant) {
     IKSettings settings;
     settings.drift = variant == 1 ? DriftMethod::Numerical : DriftMethod::Analytic;
     ConstraintBlocks blocks;
@@ -55,6 +56,10 @@ TEST(Cycle, CycleDoesNotAllocate) {
       settings.self_collision.enabled = true;
       settings.self_collision.influence_distance = 0.3;
       blocks.push_back(std::make_unique<SelfCollisionBlock>(m, test::duet_collision_model(), 8));
+    }
+    if (variant == 3) {
+      settings.balance.enabled = true;
+      blocks.push_back(std::make_unique<BalanceBlock>(m));
     }
     BimanualIK ik(m, settings, std::move(blocks));
     ik.reset(test::home_q());

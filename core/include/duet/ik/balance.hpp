@@ -8,11 +8,9 @@
 //
 //   n_k · p ≤ n_k · v_k − margin   ⇔   −n_x N_y + n_y N_x − (n_k · v_k − margin) F_z ≤ 0   (F_z > 0)
 //
-// four rows linear in q̈, each divided by F_z at q̈ = 0 (about the robot's weight), so that it reads
-// in metres of the centre of pressure. They are relaxable: where they conflict with the band the
-// least-violation QP moves them, not the band, since a centimetre of their slack costs ρ·1e-4 against
-// ρ per m/s² of the band's (the band is the paper's guarantee; a centre of pressure at an edge rocks
-// the base onto a caster).
+// four rows linear in q̈, hard (not relaxable): when they conflict with the band, the band relaxes.
+// Relaxable rows (in metres of the centre of pressure, cheap next to the band) were tried: where the
+// band and the rows cannot both hold, moving the rows let the robot fall (docs/fidelity.md).
 // A base whose centre of pressure reaches an edge pivots about it: the plant's base tips and lands
 // again, and the impact reaches every joint (docs/fidelity.md).
 
@@ -32,7 +30,6 @@ class BalanceBlock final : public ConstraintBlock {
   explicit BalanceBlock(const RobotModel& model);
   std::string_view name() const override { return "balance"; }
   int size() const override { return 4; }
-  bool relaxable() const override { return true; }
   void configure(const IKSettings& s) override;
   bool active(const CycleState& state) const override;
   void compute(const CycleState& state, BlockSlice out, CycleReport& report) override;
