@@ -20,9 +20,10 @@
 
 namespace duet::ik {
 
-// "" when `support` (four vertices, columns) is a convex counter-clockwise polygon whose edges
-// moved in by `margin` still leave a polygon (every vertex inside every other edge's shrunk
-// line, by a positive amount); else what is wrong with it. A repeated vertex (a triangle) is allowed.
+// "" when `support` (four vertices, columns) is a convex counter-clockwise polygon of at least three
+// distinct vertices whose edges moved in by `margin` still leave room (the mean of its vertices
+// strictly inside every moved edge); else what is wrong with it. A repeated vertex (a triangle) is
+// allowed.
 std::string support_polygon_error(const Eigen::Matrix<double, 2, 4>& support, double margin);
 
 class BalanceBlock final : public ConstraintBlock {
