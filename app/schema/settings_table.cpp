@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "duet/error.hpp"
 #include "duet/so3.hpp"
@@ -30,11 +31,12 @@ std::string fmt(double x) {
 
 std::string closed_range(double min, double max) { return "[" + fmt(min) + ", " + fmt(max) + "]"; }
 
-// A row of `n` numbers (n = 1: a scalar; 3 or 6: a list, or a scalar broadcast), each in [min, max]
-// in the file's unit; the member holds value × scale. `off` (n = 1 only): a word that stands for ∞
-// (no limit).
+// A row of `n` numbers (n = 1: a scalar; 3, 6 or 8: a list, or a scalar broadcast), each in
+// [min, max] in the file's unit; the member holds value × scale. `off` (n = 1 only): a word that
+// stands for ∞ (no limit).
 Setting numbers(const char* key, int n, Doubles at, double min, double max, const char* unit, const char* doc,
                 double scale = 1.0, const char* off = nullptr) {
+  if (n != 1 && n != 3 && n != 6 && n != 8) throw std::logic_error(std::string(key) + ": numbers() reads 1, 3, 6 or 8");
   Setting st;
   st.key = key;
   st.unit = unit;

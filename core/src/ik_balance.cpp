@@ -19,15 +19,26 @@ Eigen::Vector2d outward_normal(const Eigen::Vector2d& a, const Eigen::Vector2d& 
 
 }  // namespace
 
+void support_edges(const Eigen::Matrix<double, 2, 4>& support, double margin, Eigen::Matrix<double, 2, 4>& normals,
+                   Eigen::Vector4d& offsets) {
+  for (int k = 0; k < 4; ++k) {
+    normals.col(k) = outward_normal(support.col(k), support.col((k + 1) % 4));
+    offsets[k] = normals.col(k).isZero() ? 0.0 : normals.col(k).dot(support.col(k)) - margin;
+  }
+}
+
 std::string support_polygon_error(const Eigen::Matrix<double, 2, 4>& support, double margin) {
   if (!support.allFinite()) return "vertices must be finite";
+  Eigen::Matrix<double, 2, 4> normals;
+  Eigen::Vector4d offsets;
+  support_edges(support, margin, normals, offsets);
   int edges = 0;
-  for (int k = 0; k < 4; ++k) edges += outward_normal(support.col(k), support.col((k + 1) % 4)).isZero() ? 0 : 1;
+  for (int k = 0; k < 4; ++k) edges += normals.col(k).isZero() ? 0 : 1;
   if (edges < 3) return "needs at least three distinct vertices";
   for (int k = 0; k < 4; ++k) {
-    const Eigen::Vector2d n = outward_normal(support.col(k), support.col((k + 1) % 4));
+    const Eigen::Vector2d n = normals.col(k);
     if (n.isZero()) continue;
-    const double c = n.dot(support.col(k)) - margin;
+    const double c = offsets[k];
     for (int j = 0; j < 4; ++j) {
       // every vertex on the inner side of every edge (convex, counter-clockwise) ...
       if (n.dot(support.col(j)) > n.dot(support.col(k)) + 1e-12) {
@@ -49,13 +60,7 @@ std::string support_polygon_error(const Eigen::Matrix<double, 2, 4>& support, do
 
 BalanceBlock::BalanceBlock(const RobotModel& model) : A_(Matrix6Xd::Zero(6, model.nv())) {}
 
-void BalanceBlock::configure(const IKSettings& s) {
-  for (int k = 0; k < 4; ++k) {
-    const Eigen::Vector2d n = outward_normal(s.balance.support.col(k), s.balance.support.col((k + 1) % 4));
-    n_.col(k) = n;
-    c_[k] = n.isZero() ? 0.0 : n.dot(s.balance.support.col(k)) - s.balance.margin;
-  }
-}
+void BalanceBlock::configure(const IKSettings& s) { support_edges(s.balance.support, s.balance.margin, n_, c_); }
 
 bool BalanceBlock::active(const CycleState& state) const { return state.settings.balance.enabled; }
 

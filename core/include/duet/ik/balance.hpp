@@ -26,6 +26,11 @@ namespace duet::ik {
 // allowed.
 std::string support_polygon_error(const Eigen::Matrix<double, 2, 4>& support, double margin);
 
+// The edges k (from vertex k to k + 1) of `support`: outward unit normals n_k (columns; 0 for a
+// repeated vertex) and offsets n_k · v_k − margin (0 for a repeated vertex).
+void support_edges(const Eigen::Matrix<double, 2, 4>& support, double margin, Eigen::Matrix<double, 2, 4>& normals,
+                   Eigen::Vector4d& offsets);
+
 class BalanceBlock final : public ConstraintBlock {
  public:
   explicit BalanceBlock(const RobotModel& model);
@@ -35,8 +40,7 @@ class BalanceBlock final : public ConstraintBlock {
   bool active(const CycleState& state) const override;
   void compute(const CycleState& state, BlockSlice out, CycleReport& report) override;
 
-  // the rows' edges: outward unit normals n_k (columns; 0 for a repeated vertex) and offsets
-  // n_k · v_k − margin
+  // the rows' edges (support_edges)
   const Eigen::Matrix<double, 2, 4>& normals() const { return n_; }
   const Eigen::Vector4d& offsets() const { return c_; }
 
