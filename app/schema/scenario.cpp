@@ -95,7 +95,7 @@ Expectation read_expectation(const YamlReader& r, const YAML::Node& n, const std
                              const std::vector<std::string>& known) {
   if (!n.IsScalar()) r.fail(n, path, "expected a string 'METRIC OP VALUE', e.g. 'samples_outside_band.reference == 0'");
   Expectation e;
-  e.text = n.Scalar();
+  e.text = r.text(n, path);
   e.where = r.where(n, path);
   static const char* kOps[] = {"<=", ">=", "==", "!=", "<", ">"};
   std::size_t at = std::string::npos;

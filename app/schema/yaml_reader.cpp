@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -382,7 +383,19 @@ std::string YamlReader::string(const YAML::Node& parent, const std::string& path
   const YAML::Node n = parent[key];
   if (!n) return fallback;
   if (!n.IsScalar()) fail(n, join(path, key), "expected a string");
-  return n.Scalar();
+  return text(n, join(path, key));
+}
+
+const std::string& YamlReader::text(const YAML::Node& node, const std::string& path) const {
+  for (const char c : node.Scalar()) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof code, "%04X", u);
+      fail(node, path, std::string("a string cannot hold a control character (U+") + code + ")");
+    }
+  }
+  return node.Scalar();
 }
 
 std::string YamlReader::choice(const YAML::Node& parent, const std::string& path, const char* key,

@@ -76,6 +76,10 @@ class YamlReader {
   bool boolean(const YAML::Node& parent, const std::string& path, const char* key, bool fallback) const;
   std::string string(const YAML::Node& parent, const std::string& path, const char* key,
                      const std::string& fallback) const;
+  // Scalar `node`'s text, refused if it holds a control character (U+0000-U+001F, U+007F): the
+  // emitter writes one as it is, and a lone carriage return reads back as a line break, so the
+  // resolved scenario would not read back to itself. `string` reads through it.
+  const std::string& text(const YAML::Node& node, const std::string& path) const;
   std::string choice(const YAML::Node& parent, const std::string& path, const char* key, const std::string& fallback,
                      std::initializer_list<const char*> choices) const;
   // A scalar (broadcast to every element) or a list of exactly N numbers, each in [min, max].

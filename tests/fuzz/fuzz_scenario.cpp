@@ -32,7 +32,10 @@ const fs::path& scratch() {
   return dir;
 }
 
-[[noreturn]] void broken(const char* what, const std::string& detail) {
+// `context` (a resolved scenario) is printed first and the one-line verdict last, so that the tail
+// of the log that scripts/test shows always holds the verdict
+[[noreturn]] void broken(const char* what, const std::string& detail, const std::string& context = "") {
+  if (!context.empty()) std::fprintf(stderr, "%s\n", context.c_str());
   std::fprintf(stderr, "fuzz_scenario: %s: %s\n", what, detail.c_str());
   std::abort();
 }
@@ -73,9 +76,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::ofstream(again, std::ios::binary) << resolved;
   try {
     const duet::app::Scenario b = load(again, {});
-    if (b.resolved_yaml() != resolved) broken("the resolved scenario reads back differently", resolved);
+    if (b.resolved_yaml() != resolved) {
+      broken("the resolved scenario reads back differently", "the second resolution is above the first",
+             b.resolved_yaml() + "\n----\n" + resolved);
+    }
   } catch (const duet::InputError& e) {
-    broken("the resolved scenario is refused", std::string(e.what()) + "\n" + resolved);
+    broken("the resolved scenario is refused", e.what(), resolved);
   }
   return 0;
 }
