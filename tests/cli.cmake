@@ -72,6 +72,13 @@ duet_scenario_variant(e1_constrained_omega_30_01hz_phase e1_tracking_constrained
 duet_scenario_variant(e1_constrained_omega_30_01hz_3mm_05deg e1_tracking_constrained.yaml
   stabilizer.omega=30 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13
   ik.tolerance.position=0.003 ik.tolerance.orientation_deg=0.5)
+# ω = 30 at 0.5 m, 3 mm / 0.5°, phases [π/4, π/8, π/2]: kept since the dampers brake no faster than
+# the stabilizer follows (ik.damper.stabilizer_ratio 3: ω_n 10 in place of 20; before, the plant
+# reached 1.78 times the band; docs/fidelity.md, "The dampers and the stabilizer")
+duet_scenario_variant(e1_constrained_omega_30_01hz_05m_3mm_05deg_phase e1_tracking_constrained.yaml
+  stabilizer.omega=30 trajectory.frequency=0.1 trajectory.orientation_amplitude_deg=25 duration=13
+  trajectory.position_amplitude=0.5 ik.tolerance.position=0.003 ik.tolerance.orientation_deg=0.5
+  "trajectory.phase=[0.78539816, 0.39269908, 1.57079633]")
 # the band damper at ω_n = 10, ξ = 1 on the fast sine: tipped the robot over before the cap
 # (cli.tip_over_is_reported keeps that run)
 duet_scenario_variant(e1_constrained_damper_10_01hz e1_tracking_constrained.yaml

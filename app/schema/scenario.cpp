@@ -415,6 +415,16 @@ Scenario read_scenario(const std::string& path, const std::vector<std::string>& 
 ik::IKSettings Scenario::ik_settings() const {
   ik::IKSettings settings = ik;
   if (stabilizer_omega > 0.0) settings.band_margin += tracking_margin / stabilizer_omega;
+  // the dampers' ω_n at most the slowest stabilizer loop's ω / ratio (an outer loop slower than its
+  // inner one): ω_n = 20 against ω = 30 takes the plant 0.29° past a 0.5° band, 0.21° at ω_n = 10
+  double slowest = std::numeric_limits<double>::infinity();  // of the loops that feed back (ω > 0)
+  for (const double w : {stabilizer_omega, stabilizer_omega_torso})
+    if (w > 0.0) slowest = std::min(slowest, w);
+  if (std::isfinite(slowest) && std::isfinite(damper_stabilizer_ratio)) {
+    const double omega_n_max = slowest / damper_stabilizer_ratio;
+    settings.omega_n = std::min(settings.omega_n, omega_n_max);
+    settings.joint_omega_n = std::min(settings.joint_omega_n, omega_n_max);
+  }
   return settings;
 }
 

@@ -112,7 +112,12 @@ struct Scenario {
   // ik.band_margin, the stabilizer's lag behind its reference planned in (docs/fidelity.md, "The
   // tracking margin": the plant's largest |d_plant − d_ref| on the 0.1 Hz / 25° sine is ≈ 0.15 rad/s / ω)
   Vector6d tracking_margin = Vector6d::Zero();
-  // the IK's settings as the run uses them: ik with the tracking margin added to band_margin
+  // the band's and the joint limits' damper ω_n at most min(stabilizer_omega, stabilizer_omega_torso)
+  // / this (∞: no bound); a reference that brakes faster than the stabilizer follows takes the plant
+  // past the band's edge (docs/fidelity.md, "The dampers and the stabilizer")
+  double damper_stabilizer_ratio = 3.0;
+  // the IK's settings as the run uses them: ik with the tracking margin added to band_margin and the
+  // dampers' ω_n bounded by the stabilizer's
   ik::IKSettings ik_settings() const;
 
   GeneratorSpec trajectory;

@@ -250,6 +250,11 @@ std::vector<Setting> ik_task_rows() {
               "ω_n of the band's damper (5)-(6); the joint limits' too unless `ik.joint_limits.omega_n` is given"),
       numbers("ik.damper.xi", 1, [](Scenario& s) { return &s.ik.xi; }, 1.0, 100.0, "",
               "ξ of (5)-(6); the joint limits' too unless `ik.joint_limits.xi` is given"),
+      numbers("ik.damper.stabilizer_ratio", 1, [](Scenario& s) { return &s.damper_stabilizer_ratio; }, 1.0, 100.0, "",
+              "the band's and the joint limits' ω_n at most the slowest stabilizer ω (stabilizer.omega, "
+              "stabilizer.omega_torso) / this: the reference brakes no faster than the plant can follow "
+              "(docs/fidelity.md \"The dampers and the stabilizer\")",
+              1.0, "off"),
       numbers("ik.gains.K", 6, [](Scenario& s) { return s.ik.K.data(); }, 0.0, 1e6, "1/s²",
               "PD task law (26), [position; orientation]"),
       numbers("ik.gains.D", 6, [](Scenario& s) { return s.ik.D.data(); }, 0.0, 1e4, "1/s", "PD task law (26)"),
