@@ -18,3 +18,12 @@ duet_scenario_variant(e2_press_constrained_self_collision e2_press_constrained.y
                       ik.self_collision.enabled=true plant.self_contacts=true)
 duet_scenario_variant(e2_tension_constrained_self_collision e2_tension_constrained.yaml
                       ik.self_collision.enabled=true plant.self_contacts=true)
+
+# E2's k is the calibration's at the stabilizer it runs with (docs/fidelity.md, "E2 and the
+# stabilizer's stiffness"): at stabilizer.omega = 30 the shipped k (calibrated at 100) gives 2.2 of
+# 5 N; calibrated again at 30, the tension run keeps its claims
+add_test(NAME scenario.e2_tension_constrained_omega_30_recalibrated
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/recalibrate.sh $<TARGET_FILE:duet>
+          ${CMAKE_SOURCE_DIR}/scenarios/e2_calibrate_tension.yaml ${CMAKE_SOURCE_DIR}/scenarios/e2_tension_constrained.yaml
+          ${DUET_SCENARIO_RUNS}/e2_tension_constrained_omega_30_recalibrated 30)
+set_tests_properties(scenario.e2_tension_constrained_omega_30_recalibrated PROPERTIES LABELS "scenario;slow" TIMEOUT 1800)
