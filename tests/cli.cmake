@@ -223,6 +223,13 @@ add_test(NAME cli.sweep_slurm_matches_parallel
           ${CMAKE_SOURCE_DIR}/tests/data/sweeps/short_24.yaml ${DUET_SCENARIO_RUNS}/sweep_slurm)
 set_tests_properties(cli.sweep_slurm_matches_parallel PROPERTIES LABELS "sweep" TIMEOUT 600 SKIP_RETURN_CODE 77)
 
+# the family's corners (docs/fidelity.md): sweeps/e1_family_corners.yaml in full, 96 runs, its table
+# against the one in docs/fidelity.md (pass counts and relaxed cycles exactly)
+add_test(NAME fidelity.e1_family_corners
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/corners.sh $<TARGET_FILE:duet> ${CMAKE_SOURCE_DIR}
+          ${DUET_SCENARIO_RUNS}/e1_family_corners)
+set_tests_properties(fidelity.e1_family_corners PROPERTIES LABELS "sweep;slow" TIMEOUT 1800 SKIP_RETURN_CODE 77)
+
 # a finding kept as a test (docs/fidelity.md, "The acceleration cap"): without the |q̈| cap (and
 # without the balance rows, off by default), the band
 # damper at ω_n = 10, ξ = 1 on the 0.1 Hz / 25° sine tips the robot over; the run fails its plant
