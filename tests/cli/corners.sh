@@ -3,7 +3,8 @@
 # full (96 runs through GNU parallel), its table rebuilt from the collected sweep.csv and compared
 # with the table in docs/fidelity.md: the pass counts and the relaxed cycles exactly, the worst
 # plant max / tolerance within 0.01 and the joint overrun within 0.02 mrad (what another CPU's
-# rounding may move). The new table is printed; a mismatch names the row and the column.
+# rounding may move); and each corner at h = 1 ms within 0.5 mm / 0.05° per axis of the same corner at
+# h = 0.1 ms. The new table is printed; a mismatch names the row and the column.
 # usage: corners.sh DUET SOURCE_DIR OUT_DIR
 set -euo pipefail
 duet=$1 src=$2 out=$3
@@ -14,7 +15,7 @@ rm -rf "$out"
 "$duet" sweep parallel "$out" >"$out.parallel.log" 2>&1 || true
 "$duet" sweep collect "$out" >/dev/null
 /usr/bin/python3 - "$out/sweep.csv" "$src/docs/fidelity.md" <<'PY'
-import csv, sys
+import csv, json, sys
 runs = list(csv.DictReader(open(sys.argv[1])))
 if len(runs) != 96 or any(r["state"] != "complete" for r in runs):
     sys.exit("corners.sh: %d runs, %d not complete" % (len(runs), sum(r["state"] != "complete" for r in runs)))
@@ -55,8 +56,26 @@ for row, cells in table.items():
             ok = abs(float(got) - float(want)) <= (0.01 if "tolerance" in column else 0.02)
         if not ok:
             bad.append("%s, %s (column %d): the sweep gives %s, docs/fidelity.md says %s" % (row, column, i + 2, got, want))
+# convergence with the physics step: each corner's plant figures at h = 1 ms against h = 0.1 ms
+# (control.substeps 1 and 10), within #20's goal of 0.5 mm / 0.05° per axis
+folder = sys.argv[1].rsplit("/", 1)[0]
+pairs = {}
+for r in runs:
+    corner = tuple(r[k] for k in ("balance", "amplitude_m", "tolerance", "omega", "phase"))
+    summary = json.load(open("%s/%s/summary.json" % (folder, r["out"])))
+    pairs.setdefault(corner, {})[r["substeps"]] = summary["relative_error"]["plant"]["max_abs"]
+largest = [0.0, 0.0]
+for corner, by_step in pairs.items():
+    coarse, fine = by_step["1"], by_step["10"]
+    for i in range(6):
+        diff = abs(coarse[i] - fine[i])
+        largest[i >= 3] = max(largest[i >= 3], diff)
+        if diff > (0.0005 if i < 3 else 0.05):
+            bad.append("%s: the plant's max |error| on axis %d moves by %g between h = 1 and 0.1 ms" % (corner, i, diff))
+print("h = 1 against 0.1 ms: the plant's max |error| within %.3f mm and %.4f deg over the %d corners"
+      % (1e3 * largest[0], largest[1], len(pairs)))
 if bad:
-    print("\n".join(["FAIL: the corners' table differs from docs/fidelity.md:"] + bad))
+    print("\n".join(["FAIL:"] + bad))
     sys.exit(1)
-print("the corners' table matches docs/fidelity.md")
+print("the corners' table matches docs/fidelity.md, and every corner converges")
 PY
