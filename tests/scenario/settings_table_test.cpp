@@ -183,6 +183,18 @@ TEST(SettingsTable, TheDampersBrakeNoFasterThanTheSlowestStabilizerLoop) {
   EXPECT_NE(error_of(kBase, {"ik.damper.stabilizer_ratio=0.5"}).find("key 'ik.damper.stabilizer_ratio'"), std::string::npos);
 }
 
+// the fuzzer's dictionary (tests/fuzz/fuzz_scenario.dict) names every part of every key, so that
+// libFuzzer reaches each setting's reader without guessing its name
+TEST(SettingsTable, TheFuzzDictionaryNamesEveryKey) {
+  const std::string dict = read_file(DUET_TEST_DATA_DIR "/../fuzz/fuzz_scenario.dict");
+  ASSERT_FALSE(dict.empty());
+  for (const Setting& st : settings_table()) {
+    std::stringstream parts(st.key);
+    for (std::string part; std::getline(parts, part, '.');)
+      EXPECT_NE(dict.find("\"" + part + ": \""), std::string::npos) << st.key << ": no \"" << part << ": \" in the dictionary";
+  }
+}
+
 TEST(SettingsTable, DefaultsAreCoresButTheScenariosHeadroomAndMargin) {
   const Scenario s = load_scenario(kBase);
   const ik::IKSettings core;
