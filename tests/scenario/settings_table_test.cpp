@@ -159,25 +159,22 @@ TEST(SettingsTable, TheTrackingMarginOverOmegaJoinsTheBandMargin) {
 // the band's and the joint limits' ω_n at most the slowest stabilizer loop's ω / ik.damper.stabilizer_ratio
 // in the IK the run builds; the scenario (and its resolved YAML) keeps the file's ω_n
 TEST(SettingsTable, TheDampersBrakeNoFasterThanTheSlowestStabilizerLoop) {
-  const auto omega_n = [](const std::vector<std::string>& sets) {
+  // the IK's (band, joint limits) ω_n with Table II's ω_n = 20 in the file and `sets` after it
+  const auto omega_n = [](std::vector<std::string> sets) {
+    sets.insert(sets.begin(), "ik.damper.omega_n=20");
     const ik::IKSettings s = load_scenario(kBase, sets).ik_settings();
     return std::pair{s.omega_n, s.joint_omega_n};
   };
-  const std::vector<std::string> paper = {"ik.damper.omega_n=20"};
-  const auto with = [&](std::vector<std::string> more) {
-    more.insert(more.begin(), paper.begin(), paper.end());
-    return more;
-  };
-  EXPECT_EQ(omega_n(with({"stabilizer.omega=100", "stabilizer.omega_torso=60"})), std::pair(20.0, 20.0));  // 60 / 3
-  EXPECT_EQ(omega_n(with({"stabilizer.omega=30", "stabilizer.omega_torso=60"})), std::pair(10.0, 10.0));
-  EXPECT_EQ(omega_n(with({"stabilizer.omega=100", "stabilizer.omega_torso=45"})), std::pair(15.0, 15.0));
-  EXPECT_EQ(omega_n(with({"stabilizer.omega=30", "ik.damper.stabilizer_ratio=2"})), std::pair(15.0, 15.0));
-  EXPECT_EQ(omega_n(with({"stabilizer.omega=30", "ik.damper.stabilizer_ratio=off"})), std::pair(20.0, 20.0));
+  EXPECT_EQ(omega_n({"stabilizer.omega=100", "stabilizer.omega_torso=60"}), std::pair(20.0, 20.0));  // 60 / 3
+  EXPECT_EQ(omega_n({"stabilizer.omega=30", "stabilizer.omega_torso=60"}), std::pair(10.0, 10.0));
+  EXPECT_EQ(omega_n({"stabilizer.omega=100", "stabilizer.omega_torso=45"}), std::pair(15.0, 15.0));
+  EXPECT_EQ(omega_n({"stabilizer.omega=30", "ik.damper.stabilizer_ratio=2"}), std::pair(15.0, 15.0));
+  EXPECT_EQ(omega_n({"stabilizer.omega=30", "ik.damper.stabilizer_ratio=off"}), std::pair(20.0, 20.0));
   // a loop at ω = 0 feeds nothing back and bounds nothing; a slower joint-limit damper stays as given
-  EXPECT_EQ(omega_n(with({"stabilizer.omega=0", "stabilizer.omega_torso=36"})), std::pair(12.0, 12.0));
-  EXPECT_EQ(omega_n(with({"stabilizer.omega=0", "stabilizer.omega_torso=0"})), std::pair(20.0, 20.0));
-  EXPECT_EQ(omega_n(with({"stabilizer.omega=30", "ik.joint_limits.omega_n=5"})), std::pair(10.0, 5.0));
-  const Scenario s = load_scenario(kBase, with({"stabilizer.omega=30"}));
+  EXPECT_EQ(omega_n({"stabilizer.omega=0", "stabilizer.omega_torso=36"}), std::pair(12.0, 12.0));
+  EXPECT_EQ(omega_n({"stabilizer.omega=0", "stabilizer.omega_torso=0"}), std::pair(20.0, 20.0));
+  EXPECT_EQ(omega_n({"stabilizer.omega=30", "ik.joint_limits.omega_n=5"}), std::pair(10.0, 5.0));
+  const Scenario s = load_scenario(kBase, {"ik.damper.omega_n=20", "stabilizer.omega=30"});
   EXPECT_EQ(s.ik.omega_n, 20.0);
   EXPECT_NE(s.resolved_yaml().find("omega_n: 20"), std::string::npos);
   EXPECT_NE(error_of(kBase, {"ik.damper.stabilizer_ratio=0.5"}).find("key 'ik.damper.stabilizer_ratio'"), std::string::npos);
