@@ -20,11 +20,13 @@ ik:
   tolerance:                       # Table II
     position: 0.015                # m, Δd_p on x, y, z
     orientation_deg: 2             # Δd_o on x, y, z
-  damper: {omega_n: 20, xi: 1}     # Table II; also used for the joint limits (32)-(33)
+  damper: {omega_n: 20, xi: 1}     # Table II: the band's (5)-(6), (21)-(22)
   # duet's: |q̈| ≤ 30 rad/s², far above what the sine needs (it never binds at 0.01 Hz); at 0.1 Hz
   # it stops the reference's 100-415 rad/s² swings at the band's edge, which the plant cannot follow
-  # (docs/fidelity.md, "The acceleration cap")
-  joint_limits: {qdd_max: 30}
+  # (docs/fidelity.md, "The acceleration cap"). The joint limits' damper (32)-(33), which Table II
+  # does not give, at 10 rad/s: at 20 the torso, braked against its limits within its T-N curve,
+  # met the band in infeasible cycles (docs/fidelity.md, "A sample of the families")
+  joint_limits: {qdd_max: 30, omega_n: 10}
   # not published; ours (docs/controller.md): critically damped PD of the task (26), ω = 20 rad/s
   gains:
     K: [400, 400, 400, 400, 400, 400]
