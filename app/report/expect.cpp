@@ -140,8 +140,13 @@ bool evaluate_expectations(const Scenario& s, json& summary) {
       }
     }
     line["pass"] = pass;
-    if (!pass && note.empty()) note = relaxation_note(summary, e.metric);
-    if (!pass && note.empty()) note = tip_note(summary, e.metric);
+    // why a claim failed: the band's relaxation and a fall both, when both happened (a fall often
+    // follows infeasible cycles)
+    if (!pass && note.empty()) {
+      note = relaxation_note(summary, e.metric);
+      const std::string tip = tip_note(summary, e.metric);
+      if (!tip.empty()) note += (note.empty() ? "" : " ") + tip;
+    }
     if (!note.empty()) line["note"] = note;
     all = all && pass;
     verdict.push_back(line);

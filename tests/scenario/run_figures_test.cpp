@@ -161,5 +161,30 @@ TEST(RunFigures, AFailedPlantClaimOfARobotThatFellSaysSo) {
   EXPECT_FALSE(u["verdict"][0].contains("note"));
 }
 
+TEST(RunFigures, AFallAfterRelaxedCyclesIsReportedWithTheRelaxation) {
+  // infeasible cycles, then the robot falls: the failed plant claim names both
+  const FaultSpec faults;
+  RunMetrics m(two_joints(), faults);
+  for (int k = 0; k < 100; ++k) {
+    CycleRecord r = record(k);
+    if (k >= 10 && k < 12) {
+      r.outcome = ik::CycleOutcome::Relaxed;
+      r.band_slack[1] = 0.5;
+    }
+    r.base_tilt = k < 60 ? 0.002 : 0.04 * (k - 59);
+    if (k == 99) r.margin_plant[1] = -0.02;
+    m.add(r);
+  }
+  json s;
+  m.write(s);
+  Scenario sc;
+  sc.expect.push_back({"relative_error.plant.max_outside <= 0.001", "relative_error.plant.max_outside", "<=", "",
+                       {0.001}, "synthetic:1:1"});
+  EXPECT_FALSE(evaluate_expectations(sc, s));
+  const std::string note = s["verdict"][0]["note"].get<std::string>();
+  EXPECT_NE(note.find("the band was relaxed on 2 infeasible cycles"), std::string::npos) << note;
+  EXPECT_NE(note.find("the robot tipped over: its base leaned 1.60 rad"), std::string::npos) << note;
+}
+
 }  // namespace
 }  // namespace duet::app
