@@ -18,6 +18,7 @@ InverseDynamicsStabilizer::InverseDynamicsStabilizer(const RobotModel& model, co
   set_gains(gains);
   c_ = VectorXd::Constant(n, tn_knee);
   a_.setZero(n);
+  qd_c_.setZero(n);
   tau_low_.setZero(n);
   tau_high_.setZero(n);
   saturated_joint_.setConstant(n, false);
@@ -27,6 +28,7 @@ void InverseDynamicsStabilizer::set_gains(const StabilizerGains& gains) {
   if (gains.Kp.size() != model_.nv() || gains.Kd.size() != model_.nv())
     throw InputError("stabilizer", "gains", "Kp and Kd need one value per QP joint");
   gains_ = gains;
+  kp_over_kd_ = (gains.Kd.array() > 0.0).select(gains.Kp.array() / gains.Kd.array(), 0.0).matrix();
 }
 
 void InverseDynamicsStabilizer::compute(const Eigen::Ref<const VectorXd>& q_ref, const Eigen::Ref<const VectorXd>& qd_ref,
@@ -35,10 +37,13 @@ void InverseDynamicsStabilizer::compute(const Eigen::Ref<const VectorXd>& q_ref,
   // Fig. 3(c): τ = M(q)(q̈_ref + K_p(q_ref − q) + K_d(q̇_ref − q̇)) + h(q, q̇), measured q, q̇
   a_ = qdd_ref + gains_.Kp.cwiseProduct(q_ref - q) + gains_.Kd.cwiseProduct(qd_ref - qd);
   rnea(model_, data_, q, qd, a_);
-  // the passive torques the URDF states and the rigid-body model leaves out, on the reference speed
+  // the passive torques the URDF states and the rigid-body model leaves out: the damping on the
+  // reference speed, the dry friction on q̇_c, the speed at which the PD term vanishes (on q̇_ref a
+  // joint at rest off its reference stuck there: e = F / (M K_p), 4 mrad on a forearm at ω = 30)
+  qd_c_ = qd_ref + kp_over_kd_.cwiseProduct(q_ref - q);
   if (friction_compensation_)
     data_.tau += model_.damping().cwiseProduct(qd_ref) +
-                 model_.friction().cwiseProduct((qd_ref.array() / kFrictionVelocity).tanh().matrix());
+                 model_.friction().cwiseProduct((qd_c_.array() / kFrictionVelocity).tanh().matrix());
   // saturation by the T-N curve at the measured q̇; a NaN command becomes 0 (never sent on)
   torque_limits(model_.tau_max(), model_.qd_max(), c_, qd, tau_low_, tau_high_);
   for (Eigen::Index i = 0; i < tau.size(); ++i) {

@@ -174,18 +174,36 @@ TEST(Stabilizer, FeedsTheUrdfDampingAndFrictionForward) {
   test::Random rnd(31);
   const VectorXd q = test::home_q(), zero = VectorXd::Zero(m.nv());
   VectorXd qd_ref = rnd.vector(m.nv(), 0.05), tau_on(m.nv()), tau_off(m.nv());
-  qd_ref[3] = 0.0;  // through zero the friction term vanishes
   const VectorXd q_ref = q + rnd.vector(m.nv(), 1e-3);
   stabilizer.compute(q_ref, qd_ref, zero, q, qd_ref, tau_on);
   ASSERT_FALSE(stabilizer.saturated());
   stabilizer.set_friction_compensation(false);
   stabilizer.compute(q_ref, qd_ref, zero, q, qd_ref, tau_off);
+  // the dry friction on the loop's commanded speed q̇_c = q̇_ref + (K_p / K_d)(q_ref − q) = q̇_ref + (ω / 2) e
   for (int i = 0; i < m.nv(); ++i) {
+    const double qd_c = qd_ref[i] + 50.0 * (q_ref[i] - q[i]);
     const double expected = m.damping()[i] * qd_ref[i] +
-                            m.friction()[i] * std::tanh(qd_ref[i] / InverseDynamicsStabilizer::kFrictionVelocity);
+                            m.friction()[i] * std::tanh(qd_c / InverseDynamicsStabilizer::kFrictionVelocity);
     EXPECT_NEAR(tau_on[i] - tau_off[i], expected, 1e-12) << i;
+    EXPECT_NEAR(stabilizer.commanded_speed()[i], qd_c, 1e-15) << i;
   }
-  EXPECT_DOUBLE_EQ(tau_on[3], tau_off[3] + 0.0);
+  // a joint at rest behind its resting reference: its dry friction is fed forward towards the
+  // reference (on q̇_ref alone it would get none and stick, F / (M K_p) short of it), and none once
+  // on it
+  VectorXd q_behind = q, tau_at(m.nv());
+  q_behind[3] -= 2e-3;
+  stabilizer.set_friction_compensation(true);
+  stabilizer.compute(q, zero, zero, q_behind, zero, tau_on);
+  stabilizer.set_friction_compensation(false);
+  stabilizer.compute(q, zero, zero, q_behind, zero, tau_off);
+  EXPECT_NEAR(tau_on[3] - tau_off[3], m.friction()[3] * std::tanh(0.1 / InverseDynamicsStabilizer::kFrictionVelocity),
+              1e-12);
+  EXPECT_GT(tau_on[3] - tau_off[3], 0.99 * m.friction()[3]);
+  stabilizer.set_friction_compensation(true);
+  stabilizer.compute(q, zero, zero, q, zero, tau_on);
+  stabilizer.set_friction_compensation(false);
+  stabilizer.compute(q, zero, zero, q, zero, tau_at);
+  EXPECT_NEAR(tau_on[3], tau_at[3], 1e-12);
 }
 
 TEST(Cycle, RunTimeSwitchesKeepReferenceContinuous) {

@@ -4,8 +4,10 @@
 //
 //   InverseDynamicsStabilizer:
 //     τ = M(q) (q̈_ref + K_p (q_ref − q) + K_d (q̇_ref − q̇)) + h(q, q̇),   q, q̇ measured,
-//       + D q̇_ref + F tanh(q̇_ref / v_f)     the URDF's joint damping and dry friction, fed forward
-//                                            (duet's addition; off = Fig. 3(c) literally)
+//       + D q̇_ref + F tanh(q̇_c / v_f)       the URDF's joint damping and dry friction, fed forward
+//                                            (duet's addition; off = Fig. 3(c) literally), the dry
+//                                            friction on the loop's commanded speed
+//                                            q̇_c = q̇_ref + (K_p / K_d)(q_ref − q)
 //     saturated by the T-N curve at the measured q̇:  τ_low(q̇) ≤ τ ≤ τ_high(q̇).
 
 #include "duet/robot_model.hpp"
@@ -40,8 +42,11 @@ class InverseDynamicsStabilizer final : public Stabilizer {
   // feed the model's joint damping D and dry friction F forward (docs/controller.md, "Stabilizer")
   void set_friction_compensation(bool on) { friction_compensation_ = on; }
   bool friction_compensation() const { return friction_compensation_; }
-  // v_f: the speed over which the friction feed-forward turns round, smooth through q̇_ref = 0
+  // v_f: the speed over which the friction feed-forward turns round, smooth through q̇_c = 0
   static constexpr double kFrictionVelocity = 0.01;  // rad/s
+  // q̇_c of the last compute(): the speed at which the PD term vanishes, where the dry friction is
+  // fed forward (with q̇_ref alone a joint at rest off its reference stuck by F / (M K_p))
+  const VectorXd& commanded_speed() const { return qd_c_; }
   const StabilizerGains& gains() const { return gains_; }
   // joint i's torque was clamped to the T-N curve in the last compute(); some joint's was
   bool saturated(Eigen::Index i) const { return saturated_joint_[i]; }
@@ -55,6 +60,7 @@ class InverseDynamicsStabilizer final : public Stabilizer {
   StabilizerGains gains_;
   bool friction_compensation_ = true;
   VectorXd c_, a_, tau_low_, tau_high_;
+  VectorXd kp_over_kd_, qd_c_;  // K_p / K_d per joint (0 where K_d = 0), q̇_c
   Eigen::Array<bool, Eigen::Dynamic, 1> saturated_joint_;
 };
 
