@@ -229,6 +229,12 @@ add_test(NAME fidelity.e1_family_corners
   COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/corners.sh $<TARGET_FILE:duet> ${CMAKE_SOURCE_DIR}
           ${DUET_SCENARIO_RUNS}/e1_family_corners)
 set_tests_properties(fidelity.e1_family_corners PROPERTIES LABELS "sweep;slow" TIMEOUT 1800 SKIP_RETURN_CODE 77)
+# a sample of the families (docs/fidelity.md): sweeps/e1_family_sample.yaml in full, 40 random members
+# drawn by scripts/draw_family_sample.py, its table checked against docs/fidelity.md
+add_test(NAME fidelity.e1_family_sample
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/sample.sh $<TARGET_FILE:duet> ${CMAKE_SOURCE_DIR}
+          ${DUET_SCENARIO_RUNS}/e1_family_sample)
+set_tests_properties(fidelity.e1_family_sample PROPERTIES LABELS "sweep;slow" TIMEOUT 1800 SKIP_RETURN_CODE 77)
 
 # a finding kept as a test (docs/fidelity.md, "The acceleration cap"): without the |q̈| cap (and
 # without the balance rows, off by default), the band
