@@ -90,8 +90,8 @@ duet_scenario_variant(e1_constrained_omega_30_01hz_tracking_margin e1_tracking_c
   "ik.tracking_margin=[0, 0, 0, 0.05, 0.05, 0.05]"
   "expect.1=relative_error.reference.max_abs <= [0.015, 0.015, 0.015, 1.905, 1.905, 1.905]")
 # the E1 map's 0.5 m, 5 mm / 1°, 0.1 Hz member (sweeps/e1_guarantee_map.yaml) with the balance rows:
-# without them the base tips onto a caster and lands again, and the jolt takes torso_pitch 1.22 mrad
-# past its limit (docs/fidelity.md, "Balance")
+# without them (at 827aa11, before E1's joint-limit damper at 10 rad/s) the base tipped onto a caster
+# and landed again, and the jolt took torso_pitch 1.22 mrad past its limit (docs/fidelity.md, "Balance")
 duet_scenario_variant(e1_constrained_amplitude_05_5mm_1deg_01hz_balance e1_tracking_constrained.yaml
   trajectory.position_amplitude=0.5 ik.tolerance.position=0.005 ik.tolerance.orientation_deg=1
   trajectory.frequency=0.1 duration=13 ik.balance.enabled=true)
