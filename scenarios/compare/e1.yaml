@@ -19,10 +19,7 @@ ik:
   tolerance:                       # Table II
     position: 0.015                # m, Δd_p on x, y, z
     orientation_deg: 2             # Δd_o on x, y, z
-  damper: {omega_n: 20, xi: 1}     # Table II: the band's (5)-(6), (21)-(22)
-  # as scenarios/e1_tracking_constrained.yaml: the cap (it never binds at 0.01 Hz) and the joint
-  # limits' damper (32)-(33) at 10 rad/s (docs/fidelity.md, "A sample of the families")
-  joint_limits: {qdd_max: 30, omega_n: 10}
+  damper: {omega_n: 20, xi: 1}     # Table II; also used for the joint limits (32)-(33)
   # not published; ours (docs/controller.md): critically damped PD of the task (26), ω = 20 rad/s
   gains:
     K: [400, 400, 400, 400, 400, 400]
