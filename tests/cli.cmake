@@ -43,6 +43,9 @@ duet_scenario_variant(e1_constrained_3mm_05deg e1_tracking_constrained.yaml
 # amplitudes (the command leaves the reach further)
 duet_scenario_variant(e1_constrained_amplitude_045 e1_tracking_constrained.yaml trajectory.position_amplitude=0.45)
 duet_scenario_variant(e1_constrained_amplitude_05 e1_tracking_constrained.yaml trajectory.position_amplitude=0.5)
+# 0.5 m at 0.03 Hz, one period: the posture once swung round here (docs/reproduction.md)
+duet_scenario_variant(e1_constrained_amplitude_05_003hz e1_tracking_constrained.yaml
+  trajectory.position_amplitude=0.5 trajectory.frequency=0.03 duration=36.333)
 # speeds: 0.05 Hz with 20°, 0.1 Hz with 25° (one period each), and 0.1 Hz at 3 mm / 0.5°
 duet_scenario_variant(e1_constrained_005hz e1_tracking_constrained.yaml
   trajectory.frequency=0.05 trajectory.orientation_amplitude_deg=20 duration=23)
