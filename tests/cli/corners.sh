@@ -8,12 +8,10 @@
 # usage: corners.sh DUET SOURCE_DIR OUT_DIR
 set -euo pipefail
 duet=$1 src=$2 out=$3
-command -v parallel >/dev/null || { echo "SKIP: GNU parallel is not installed (Debian package parallel: scripts/setup)"; exit 77; }
-rm -rf "$out"
-"$duet" sweep plan "$src/sweeps/e1_family_corners.yaml" --out "$out" >/dev/null
-# expect: failures are findings here, not errors: parallel exits non-zero when a run fails its lines
-"$duet" sweep parallel "$out" >"$out.parallel.log" 2>&1 || true
-"$duet" sweep collect "$out" >/dev/null
+# shellcheck source=tests/cli/sweep_in_full.sh
+source "$src/tests/cli/sweep_in_full.sh"
+require_parallel
+sweep_in_full "$duet" "$src/sweeps/e1_family_corners.yaml" "$out"
 /usr/bin/python3 - "$out/sweep.csv" "$src/docs/fidelity.md" <<'PY'
 import csv, json, sys
 runs = list(csv.DictReader(open(sys.argv[1])))

@@ -9,14 +9,12 @@
 # usage: sample.sh DUET SOURCE_DIR OUT_DIR
 set -euo pipefail
 duet=$1 src=$2 out=$3
-command -v parallel >/dev/null || { echo "SKIP: GNU parallel is not installed (Debian package parallel: scripts/setup)"; exit 77; }
+# shellcheck source=tests/cli/sweep_in_full.sh
+source "$src/tests/cli/sweep_in_full.sh"
+require_parallel
 /usr/bin/python3 "$src/scripts/draw_family_sample.py" 7 40 | diff - "$src/sweeps/e1_family_sample.yaml" ||
   { echo "FAIL: sweeps/e1_family_sample.yaml is not what scripts/draw_family_sample.py 7 40 writes"; exit 1; }
-rm -rf "$out"
-"$duet" sweep plan "$src/sweeps/e1_family_sample.yaml" --out "$out" >/dev/null
-# expect: failures are findings here, not errors: parallel exits non-zero when a run fails its lines
-"$duet" sweep parallel "$out" >"$out.parallel.log" 2>&1 || true
-"$duet" sweep collect "$out" >/dev/null
+sweep_in_full "$duet" "$src/sweeps/e1_family_sample.yaml" "$out"
 /usr/bin/python3 - "$out" "$src" <<'PY'
 import csv, importlib.util, json, sys
 out, src = sys.argv[1], sys.argv[2]
