@@ -3,7 +3,7 @@
 <mujoco model="e2_boxes">
   <compiler angle="radian" autolimits="true" inertiafromgeom="false" />
   <option timestep="0.001" integrator="implicit" cone="pyramidal" gravity="0 0 -9.81" noslip_iterations="20" />
-  <size njmax="3000" nconmax="600" nuser_actuator="2" />
+  <size njmax="1000" nconmax="600" nuser_actuator="2" />
   <visual>
     <global offwidth="1280" offheight="720" />
     <quality shadowsize="4096" />

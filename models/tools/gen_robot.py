@@ -657,8 +657,10 @@ def write_mjcf(urdf_path, home, path):
                         "do not edit " % urdf_rel))
     ET.SubElement(m, "compiler", angle="radian", autolimits="true", inertiafromgeom="false")
     ET.SubElement(m, "option", timestep="0.001", integrator="Euler", cone="pyramidal", gravity="0 0 -9.81")
-    # actuator user data = [q̇_max, c] of the T-N curve (SPEC §1), read by sim's plant
-    ET.SubElement(m, "size", njmax="3000", nconmax="600", nuser_actuator="2")
+    # actuator user data = [q̇_max, c] of the T-N curve (SPEC §1), read by sim's plant. njmax sizes
+    # MuJoCo 2.2's stack (about 5 njmax² doubles, zeroed by every mj_makeData): 1000 rows are 4 times
+    # the most any shipped scenario uses (E2's press: 230); a full buffer is a plant warning in the run
+    ET.SubElement(m, "size", njmax="1000", nconmax="600", nuser_actuator="2")
     visual = ET.SubElement(m, "visual")
     ET.SubElement(visual, "global", offwidth="1280", offheight="720")
     ET.SubElement(visual, "quality", shadowsize="4096")
