@@ -659,7 +659,7 @@ def write_mjcf(urdf_path, home, path):
     ET.SubElement(m, "option", timestep="0.001", integrator="Euler", cone="pyramidal", gravity="0 0 -9.81")
     # actuator user data = [q̇_max, c] of the T-N curve (SPEC §1), read by sim's plant. njmax sizes
     # MuJoCo 2.2's stack (about 5 njmax² doubles, zeroed by every mj_makeData): 1000 rows are 4 times
-    # the most any shipped scenario uses (E2's press: 230); a full buffer is a plant warning in the run
+    # the most any shipped scenario uses (E2's press: 230); a full buffer stops the run, the failure naming it
     ET.SubElement(m, "size", njmax="1000", nconmax="600", nuser_actuator="2")
     visual = ET.SubElement(m, "visual")
     ET.SubElement(visual, "global", offwidth="1280", offheight="720")
