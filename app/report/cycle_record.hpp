@@ -65,6 +65,8 @@ struct CycleRecord {
   ik::CycleOutcome outcome = ik::CycleOutcome::Solved;
   int iterations = 0, active = 0;  // active rows + bounds
   Vector6d band_slack = Vector6d::Zero();  // the band rows' slack of a relaxed cycle (CycleReport)
+  double torque_slack = 0.0;               // the T-N rows' largest |slack| (N·m) and its joint (−1: none)
+  int torque_slack_joint = -1;
   double solve_us = 0.0, cycle_us = 0.0;
 
   unsigned fault = 0;  // FaultBit flags

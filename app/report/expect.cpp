@@ -30,7 +30,7 @@ const json* find_figure(const json& summary, const std::string& path) {
 namespace {
 
 // A failed line about the band, in a run whose band the IK relaxed: why, in the verdict's words —
-// which axes the relaxed cycles moved and how far the reference went outside
+// which axes the relaxed cycles moved, how far the reference went outside, and the T-N rows' share
 std::string relaxation_note(const json& summary, const std::string& metric) {
   const bool about_band = metric.rfind("samples_outside_band", 0) == 0 || metric.rfind("relative_error", 0) == 0;
   const json* relaxed = find_figure(summary, "qp.relaxed_cycles");
@@ -42,7 +42,7 @@ std::string relaxation_note(const json& summary, const std::string& metric) {
   static const char* axes[] = {"x", "y", "z", "rx", "ry", "rz"};
   std::string note = "the band was relaxed on " + std::to_string(relaxed->get<long long>()) +
                      " infeasible cycles (joint limits, T-N and the band could not all hold)";
-  char buf[96];
+  char buf[160];
   std::string left, slack;
   for (std::size_t i = 0; i < 6; ++i) {
     const double out = (*outside)[i].get<double>();
@@ -56,6 +56,15 @@ std::string relaxation_note(const json& summary, const std::string& metric) {
   }
   note += left.empty() ? "; the reference stayed inside" : "; the reference left it on " + left;
   if (!slack.empty()) note += " (cycles with slack per row: " + slack + ")";
+  const json* tn_cycles = find_figure(summary, "qp.torque_slack.cycles");
+  const json* tn_max = find_figure(summary, "qp.torque_slack.max_abs");
+  const json* tn_joint = find_figure(summary, "qp.torque_slack.joint");
+  if (tn_cycles && tn_cycles->is_number_integer() && tn_cycles->get<long long>() > 0 && tn_max &&
+      tn_max->is_number() && tn_joint && tn_joint->is_string()) {
+    std::snprintf(buf, sizeof buf, "; T-N rows moved on %lld of them, by up to %.3g N m (%s)",
+                  tn_cycles->get<long long>(), tn_max->get<double>(), tn_joint->get<std::string>().c_str());
+    note += buf;
+  }
   note += '.';
   return note;
 }

@@ -48,7 +48,9 @@ std::vector<LogColumns> log_columns(const LogLayout& layout) {
       {six("slack"), [](R r, L log) {
          if (r.skipped) log.values(Vector6d::Zero());
          else log.values(r.band_slack);
-       }}};
+       }},
+      // ... and the largest on the T-N rows (N·m of M q̈), 0 when solved
+      {{"slack_tau"}, [](R r, L log) { log.value(r.skipped ? 0.0 : r.torque_slack); }}};
   if (layout.timing)
     t.push_back({{"qp_solve_us", "cycle_us"}, [](R r, L log) {
                    log.value(r.skipped ? 0.0 : r.solve_us);

@@ -154,6 +154,14 @@ const Figure kFigures[] = {
     // which band rows the relaxed cycles moved, and by how much at most (m/s², rad/s² of d̈)
     {"qp.relaxed_cycles_by_axis", When::always, true, [](const RunMetrics& m) { return json(m.totals().relaxed_by_axis); }},
     {"qp.band_slack.max_abs", When::always, true, [](const RunMetrics& m) { return six(m.totals().max_band_slack); }},
+    // the relaxed cycles that moved a T-N row (34)-(35), the largest move (N·m of M q̈) and its joint
+    {"qp.torque_slack.cycles", When::always, true, [](const RunMetrics& m) { return json(m.totals().torque_relaxed); }},
+    {"qp.torque_slack.max_abs", When::always, true, [](const RunMetrics& m) { return json(m.totals().max_torque_slack); }},
+    {"qp.torque_slack.joint", When::always, false,
+     [](const RunMetrics& m) {
+       const int j = m.totals().max_torque_slack_joint;
+       return j < 0 ? json(nullptr) : json(m.setup().joint_names[static_cast<std::size_t>(j)]);
+     }},
     {"qp.held_cycles", When::always, true, [](const RunMetrics& m) { return json(m.totals().held); }},
     {"qp.max_iterations", When::always, true, [](const RunMetrics& m) { return json(m.totals().max_iterations); }},
     {"tracking.primary_rms_position", When::always, true,
@@ -324,6 +332,8 @@ void RunMetrics::add(const CycleRecord& r) {
     if (r.outcome == ik::CycleOutcome::Relaxed)
       for (int i = 0; i < 6; ++i) m.relaxed_by_axis[static_cast<std::size_t>(i)] += r.band_slack[i] != 0.0;
     m.max_band_slack = m.max_band_slack.cwiseMax(r.band_slack.cwiseAbs());
+    m.torque_relaxed += r.torque_slack_joint >= 0;
+    if (r.torque_slack > m.max_torque_slack) m.max_torque_slack = r.torque_slack, m.max_torque_slack_joint = r.torque_slack_joint;
     m.held += r.outcome == ik::CycleOutcome::Held;
     m.max_iterations = std::max(m.max_iterations, r.iterations);
     m.solve_us.add(r.solve_us);

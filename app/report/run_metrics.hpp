@@ -59,6 +59,10 @@ class RunMetrics {
     // far outside the band the reference and the plant went per axis (0 = never outside)
     std::array<std::int64_t, 6> relaxed_by_axis{};
     Vector6d max_band_slack = Vector6d::Zero();
+    // the relaxed cycles that moved a T-N row, the largest |slack| (N·m) and its joint (−1: none)
+    std::int64_t torque_relaxed = 0;
+    double max_torque_slack = 0.0;
+    int max_torque_slack_joint = -1;
     Vector6d max_outside_ref = Vector6d::Zero(), max_outside_plant = Vector6d::Zero();
     int max_iterations = 0;
     LogHistogram solve_us, cycle_us;

@@ -163,6 +163,8 @@ const CycleRecord& ClosedLoop::step(std::int64_t k, const ik::HandTargets& targe
   rec_.outcome = rep.outcome;
   rec_.iterations = rep.iterations;
   rec_.band_slack = rep.band_slack;
+  rec_.torque_slack = rep.torque_slack;
+  rec_.torque_slack_joint = rep.torque_slack_joint;
   rec_.active = rep.active_rows + rep.active_bounds;
   rec_.solve_us = rep.solve_time_us;
   rec_.cycle_us = rep.cycle_time_us;

@@ -351,6 +351,8 @@ CycleReport& BimanualIK::begin_report() {
   r.iterations = 0;
   r.max_slack = 0.0;
   r.band_slack.setZero();
+  r.torque_slack = 0.0;
+  r.torque_slack_joint = -1;
   r.relaxed_status = qp::Status::Invalid;
   r.self_collision_rows = r.self_collision_unrowed = 0;
   r.self_collision_min_distance = 0.0;

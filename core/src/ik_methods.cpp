@@ -56,6 +56,13 @@ bool BimanualIK::solve_qp(CycleReport& r) {
   // blocks_[0] is the band; inactive, its free rows leave their slack at 0
   const BlockPlace& band = layout_.places()[0];
   if (band.slack >= 0) r.band_slack = rel.x.segment<6>(n_ + band.slack);
+  if (tn_block_ >= 0) {
+    const BlockPlace& tn = layout_.places()[static_cast<size_t>(tn_block_)];
+    for (int i = 0; i < tn.size; ++i) {
+      const double s = std::abs(rel.x[n_ + tn.slack + i]);
+      if (s > r.torque_slack) r.torque_slack = s, r.torque_slack_joint = i;
+    }
+  }
   r.outcome = CycleOutcome::Relaxed;
   r.active_rows = rel.active_rows;
   r.active_bounds = rel.active_bounds;

@@ -72,7 +72,7 @@ TEST(ConstraintBlocks, BlockRegisteredFromOutsideIsPlacedAfterBuiltInRowsAndObey
   EXPECT_EQ(layout.places()[2].kind, BlockKind::Bounds);
   EXPECT_EQ(layout.rows(), 7 + n);
   EXPECT_EQ(layout.bounds(), n);
-  EXPECT_EQ(layout.slack_columns(), 6);  // the band only
+  EXPECT_EQ(layout.slack_columns(), 6 + n);  // the band's and T-N's
   const CycleReport& r = ik.step(far_target(ik));
   const qp::Problem& p = ik.problem();
   ASSERT_EQ(p.m(), 7 + n);
@@ -102,8 +102,9 @@ TEST(ConstraintBlocks, RelaxableBlockFromOutsideGetsItsSlackColumn) {
   settings.mode = Mode::Task;
   BimanualIK ik(m, settings, one_block(joint, 1e4, qp::kInf, true));
   ik.reset(test::home_q());
-  EXPECT_EQ(ik.layout().places()[3].slack, 6);
-  EXPECT_EQ(ik.layout().slack_columns(), 7);
+  const int n = m.nv();
+  EXPECT_EQ(ik.layout().places()[3].slack, 6 + n);  // after the band's and T-N's
+  EXPECT_EQ(ik.layout().slack_columns(), 7 + n);
   const CycleReport& r = ik.step(far_target(ik));
   const double ub = ik.problem().ub[joint];
   ASSERT_LT(ub, 1e3);

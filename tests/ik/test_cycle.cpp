@@ -359,6 +359,44 @@ TEST(Cycle, InfeasibleQPIsRelaxedAndRecovers) {
   EXPECT_TRUE(ik.report().band_slack.isZero());  // a solved cycle has none
 }
 
+TEST(Cycle, TorqueRowsThatTheJointBoundsExcludeAreRelaxedNotHeld) {
+  // task mode (no band): q̈ boxed to ±0.01 rad/s² by the joint-limit bounds and T-N planned on 1 % of
+  // the curve; at home gravity alone needs more than that on the shoulders, so M q̈ + h cannot reach
+  // the T-N box: the hard rows exclude each other. The least-violation QP keeps the bounds (hard) and
+  // moves the T-N rows; the report gives the largest move and its joint
+  const RobotModel& m = duet_model();
+  IKSettings settings;
+  settings.mode = Mode::Task;
+  settings.qdd_max = 0.01;
+  settings.tn_headroom = 0.99;
+  BimanualIK ik(m, settings);
+  ik.reset(test::home_q());
+  const CycleReport& r = ik.step(circle(ik.X_ref_primary(), 0.0, 0.0));
+  EXPECT_EQ(r.status, qp::Status::Infeasible);
+  ASSERT_EQ(r.outcome, CycleOutcome::Relaxed);
+  EXPECT_TRUE(r.band_slack.isZero());
+  ASSERT_GE(r.torque_slack_joint, 0);
+  EXPECT_GT(r.torque_slack, 0.0);
+  const qp::Problem& p = ik.problem();
+  const VectorXd& qdd = ik.qdd_ref();
+  EXPECT_TRUE((qdd.array() >= p.lb.array() - 1e-9).all() && (qdd.array() <= p.ub.array() + 1e-9).all());
+  // the T-N rows (after the band's six): none outside its box by more than torque_slack, and the
+  // reported joint's row outside by exactly that (to the solver's tolerance)
+  const BlockPlace& tn = ik.layout().places()[1];
+  ASSERT_EQ(ik.blocks()[1]->name(), "torque_speed");
+  double worst = 0.0;
+  int worst_joint = -1;
+  for (int i = 0; i < tn.size; ++i) {
+    const int row = tn.offset + i;
+    const double Cq = p.C.row(row).dot(qdd);
+    const double out = std::max({p.l[row] - Cq, Cq - p.u[row], 0.0});
+    if (out > worst) worst = out, worst_joint = i;
+  }
+  EXPECT_EQ(worst_joint, r.torque_slack_joint);
+  EXPECT_NEAR(worst, r.torque_slack, 1e-6 * std::max(1.0, r.torque_slack));
+  EXPECT_DOUBLE_EQ(r.max_slack, r.torque_slack);
+}
+
 TEST(Cycle, NaNTargetIsHeldNeverEmitted) {
   const RobotModel& m = duet_model();
   BimanualIK ik(m, IKSettings{});

@@ -67,9 +67,9 @@ TEST(LogColumns, EveryRowHasTheHeadersCellsInEveryLayout) {
   for (const bool timing : {false, true})
     for (const bool object : {false, true}) {
       const auto log = log_one({joints, timing, object}, record_for(3));
-      // t, phase, 10 groups of six, 4 QP figures, the band's six slacks, fault and reaction, the base's tilt, τ, the
-      // timing and the object
-      const std::size_t expected = 2 + 60 + 4 + 6 + 2 + 1 + 3 + (timing ? 2 : 0) + (object ? 7 : 0);
+      // t, phase, 10 groups of six, 4 QP figures, the band's six slacks and T-N's, fault and reaction, the base's
+      // tilt, τ, the timing and the object
+      const std::size_t expected = 2 + 60 + 4 + 6 + 1 + 2 + 1 + 3 + (timing ? 2 : 0) + (object ? 7 : 0);
       EXPECT_EQ(log.first.size(), expected) << timing << object;
       EXPECT_EQ(log.second.size(), log.first.size()) << timing << object;
       std::size_t names = 0;

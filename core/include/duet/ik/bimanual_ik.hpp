@@ -20,7 +20,7 @@
 //               and joint limits (32)-(33) (+ look-ahead)         as simple bounds on q̈
 //
 //   if infeasible: the same QP with slack s on the rows of the relaxable blocks (the bimanual
-//   band), ρ‖s‖² added (least violation); if that fails too, or no relaxable block is active: hold,
+//   band and T-N), ρ‖s‖² added (least violation); if that fails too, or no relaxable block is active: hold,
 //   q̈ = −hold_damping q̇_ref. The cycle never throws and never emits NaN.
 //
 //   the other methods (Mode; docs/comparison.md) change only how q̈ is found:
@@ -189,6 +189,9 @@ struct CycleReport {
   // the band's share of s in a relaxed cycle, per axis [x y z rx ry rz]: how far each row of
   // (21)-(22) was moved (m/s², rad/s² of d̈; > 0: the row's lower side, < 0: its upper); 0 otherwise
   Vector6d band_slack = Vector6d::Zero();
+  // the T-N rows' share: the largest |s| (N·m of M q̈) and its joint (−1: T-N not moved)
+  double torque_slack = 0.0;
+  int torque_slack_joint = -1;
   qp::Status level1_status = qp::Status::Invalid;  // hierarchical: of its level-1 QP
   int lookahead_conflicts = 0;
   double solve_time_us = 0.0;  // the QP solve(s), steady_clock
