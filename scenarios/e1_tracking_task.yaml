@@ -32,7 +32,10 @@ ik:
   weights:
     task: [1, 1, 1, 0.1, 0.1, 0.1]   # W1 per hand: position, orientation
     smoothing: 1.0e-4                # W2 (30)
-    posture: 1.0e-4                  # null-space posture (duet's addition)
+    # null-space posture towards home (duet's addition), 1e-3: at 1e-4 the arms drifted on the 0.45 m
+    # sine until seven joints sat at their limits and the band became infeasible (docs/fidelity.md,
+    # "A sample of the families")
+    posture: 1.0e-3
 stabilizer:
   omega: 100                       # rad/s: Kp = ω², Kd = 2ω (ω·dt = 0.1)
 trajectory:                        # Table I

@@ -240,12 +240,12 @@ add_test(NAME fidelity.e1_family_sample
 set_tests_properties(fidelity.e1_family_sample PROPERTIES LABELS "sweep;slow" TIMEOUT 1800 SKIP_RETURN_CODE 77)
 
 # a finding kept as a test (docs/fidelity.md, "The acceleration cap"): without the |q̈| cap (and
-# without the balance rows, off by default), the band
-# damper at ω_n = 10, ξ = 1 on the 0.1 Hz / 25° sine tips the robot over; the run fails its plant
-# claims and its verdict says the robot fell. With the cap (the scenarios' default) the same run keeps
-# its claims: scenario.e1_constrained_damper_10_01hz
+# without the balance rows, off by default) and with the posture task at 1e-4 (E1's until the
+# sample of the families), the band damper at ω_n = 10, ξ = 1 on the 0.1 Hz / 25° sine tips the robot
+# over; the run fails its plant claims and its verdict says the robot fell. With the cap or with the
+# posture at E1's 1e-3 the same run keeps its claims: scenario.e1_constrained_damper_10_01hz
 add_test(NAME cli.tip_over_is_reported
   COMMAND $<TARGET_FILE:duet> run ${CMAKE_SOURCE_DIR}/scenarios/e1_tracking_constrained.yaml --no-timing
           --out ${DUET_SCENARIO_RUNS}/tip_over --set trajectory.frequency=0.1 --set trajectory.orientation_amplitude_deg=25
-          --set duration=13 --set ik.damper.omega_n=10 --set ik.joint_limits.qdd_max=off)
+          --set duration=13 --set ik.damper.omega_n=10 --set ik.joint_limits.qdd_max=off --set ik.weights.posture=1e-4)
 set_tests_properties(cli.tip_over_is_reported PROPERTIES PASS_REGULAR_EXPRESSION "the robot tipped over: its base leaned")

@@ -53,8 +53,9 @@ for r in runs:
         "%.3f" % float(r["worst_err_over_tol_plant"]), r["samples_outside_band.reference"], r["qp.relaxed_cycles"],
         "%.2f" % (1e3 * float(r["joint_limits.max_violation_plant"])), "%.3f" % float(r["base.max_tilt"])]
 print("%d of %d pass" % (passed, len(runs)))
-print(header)
-print("|" + "---|" * 14)
+if rows:
+    print(header)
+    print("|" + "---|" * 14)
 for k, c in rows.items():
     print("| %s | %s |" % (k, " | ".join(c)))
 doc = open(src + "/docs/fidelity.md").read().split("\n")
@@ -62,11 +63,11 @@ bad = []
 count = "%d of %d members pass" % (passed, len(runs))
 if not any(count in line for line in doc):
     bad.append("docs/fidelity.md does not say \"%s\"" % count)
-if header not in doc:
+# the failures' table: required when a member fails; where none does, docs/fidelity.md has none
+if header not in doc and rows:
     sys.exit("FAIL: docs/fidelity.md has no table with the header above")
-start = doc.index(header)
 documented = {}
-for line in doc[start + 2:]:
+for line in doc[doc.index(header) + 2:] if header in doc else []:
     if not line.startswith("| m"):
         break
     cols = [c.strip() for c in line.strip("|").split("|")]
