@@ -122,6 +122,39 @@ TEST(RunFigures, RelaxationIsCountedPerBandAxisAndTheExcursionPerAxis) {
   EXPECT_EQ(note.find("x by"), std::string::npos) << note;  // x never left the band
 }
 
+TEST(RunFigures, TorqueRowsRelaxedAreCountedWithTheirJointAndNamedInTheBandNote) {
+  // four relaxed cycles: two move only the band (z), two also a T-N row, the second joint's by up to
+  // 7 N·m; a solved cycle's zero slack (joint −1) counts nothing
+  const FaultSpec faults;
+  RunMetrics m(two_joints(), faults);
+  for (int k = 0; k < 100; ++k) {
+    CycleRecord r = record(k);
+    if (k >= 20 && k < 24) {
+      r.outcome = ik::CycleOutcome::Relaxed;
+      r.band_slack[2] = 0.1;
+      r.margin_ref[2] = -0.002;
+      if (k >= 22) r.torque_slack = k == 22 ? 7.0 : 3.0, r.torque_slack_joint = k == 22 ? 1 : 0;
+    }
+    m.add(r);
+  }
+  json s;
+  m.write(s);
+  EXPECT_EQ(s["qp"]["relaxed_cycles"], 4);
+  EXPECT_EQ(s["qp"]["torque_slack"]["cycles"], 2);
+  EXPECT_DOUBLE_EQ(s["qp"]["torque_slack"]["max_abs"].get<double>(), 7.0);
+  EXPECT_EQ(s["qp"]["torque_slack"]["joint"], two_joints().joint_names[1]);
+  Scenario sc;
+  sc.expect.push_back({"samples_outside_band.reference == 0", "samples_outside_band.reference", "==", "", {0.0},
+                       "synthetic:1:1"});
+  s["samples_outside_band"]["reference"] = 4;
+  EXPECT_FALSE(evaluate_expectations(sc, s));
+  const std::string note = s["verdict"][0]["note"].get<std::string>();
+  EXPECT_NE(note.find("relaxed on 4 infeasible cycles"), std::string::npos) << note;
+  EXPECT_NE(note.find("T-N rows moved on 2 of them, by up to 7 N m (" + two_joints().joint_names[1] + ")"),
+            std::string::npos)
+      << note;
+}
+
 TEST(RunFigures, AFailedPlantClaimOfARobotThatFellSaysSo) {
   const FaultSpec faults;
   RunMetrics m(two_joints(), faults);
