@@ -173,7 +173,7 @@ struct HandTargets {
 
 enum class CycleOutcome {
   Solved,   // the QP was optimal
-  Relaxed,  // infeasible; the slack QP was optimal (bimanual rows violated by at most max_slack)
+  Relaxed,  // infeasible; the slack QP was optimal (relaxable rows violated by at most max_slack)
   Held,     // both failed: q̈ = −hold_damping q̇_ref
 };
 std::string_view to_string(CycleOutcome o);
