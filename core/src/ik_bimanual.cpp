@@ -327,7 +327,7 @@ void BimanualIK::build_constraints(CycleReport& r) {
   // bounds, then the caller's; an inactive block's slice free
   const CycleState state{model_, data_, q_ref_, qd_ref_, kin_, settings_};
   r.lookahead_conflicts = 0;
-  relaxable_active_ = false;
+  relaxable_active_ = relax_last_active_ = false;
   const std::vector<BlockPlace>& places = layout_.places();
   for (size_t i = 0; i < places.size(); ++i) {
     ConstraintBlock& block = *blocks_[i];
@@ -335,9 +335,19 @@ void BimanualIK::build_constraints(CycleReport& r) {
     if (block.active(state)) {
       block.compute(state, slice, r);
       relaxable_active_ = relaxable_active_ || places[i].slack >= 0;
+      relax_last_active_ = relax_last_active_ || places[i].relax_last;
     } else {
       slice.set_free();
     }
+  }
+}
+
+void BimanualIK::pin_relax_last(bool pinned) {
+  const double bound = pinned ? 0.0 : qp::kInf;
+  for (const BlockPlace& p : layout_.places()) {
+    if (!p.relax_last) continue;
+    relaxed_.lb.segment(n_ + p.slack, p.size).setConstant(-bound);
+    relaxed_.ub.segment(n_ + p.slack, p.size).setConstant(bound);
   }
 }
 

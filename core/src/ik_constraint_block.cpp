@@ -21,6 +21,7 @@ BlockLayout::BlockLayout(const ConstraintBlocks& blocks, int nv) {
       rows_ += p.size;
       if (b->relaxable()) {
         p.slack = slack_;
+        p.relax_last = b->relax_last();
         slack_ += p.size;
       }
     } else {

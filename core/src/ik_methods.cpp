@@ -27,7 +27,8 @@ void BimanualIK::add_relative_objective() {
 }
 
 bool BimanualIK::solve_qp(CycleReport& r) {
-  // problem_; on failure the least-violation QP with slack s on the relaxable rows
+  // problem_; on failure the least-violation QP with slack s on the relaxable rows, the relax-last
+  // ones' pinned at 0; if that is infeasible, again with theirs free
   const qp::Result& res = solver_.solve(problem_);
   r.status = res.status;
   r.iterations += res.iterations;
@@ -46,26 +47,33 @@ bool BimanualIK::solve_qp(CycleReport& r) {
   relaxed_.u = problem_.u;
   relaxed_.lb.head(n_) = problem_.lb;
   relaxed_.ub.head(n_) = problem_.ub;
-  const qp::Result& rel = relaxed_solver_.solve(relaxed_);
-  r.relaxed_status = rel.status;
-  r.iterations += rel.iterations;
-  if (rel.status != qp::Status::Optimal || !rel.x.allFinite()) return false;
-  qdd_ref_ = rel.x.head(n_);
+  pin_relax_last(true);
+  const qp::Result* rel = &relaxed_solver_.solve(relaxed_);
+  r.iterations += rel->iterations;
+  const bool relax_last = rel->status == qp::Status::Infeasible && relax_last_active_;
+  if (relax_last) {
+    pin_relax_last(false);
+    rel = &relaxed_solver_.solve(relaxed_);
+    r.iterations += rel->iterations;
+  }
+  r.relaxed_status = rel->status;
+  if (rel->status != qp::Status::Optimal || !rel->x.allFinite()) return false;
+  qdd_ref_ = rel->x.head(n_);
   r.max_slack = 0.0;  // ‖s‖∞ (a scalar loop: GCC 12 warns on Eigen's AVX-512 max over a dynamic tail)
-  for (Eigen::Index i = n_; i < rel.x.size(); ++i) r.max_slack = std::max(r.max_slack, std::abs(rel.x[i]));
+  for (Eigen::Index i = n_; i < rel->x.size(); ++i) r.max_slack = std::max(r.max_slack, std::abs(rel->x[i]));
   // blocks_[0] is the band; inactive, its free rows leave their slack at 0
   const BlockPlace& band = layout_.places()[0];
-  if (band.slack >= 0) r.band_slack = rel.x.segment<6>(n_ + band.slack);
-  if (tn_block_ >= 0) {
+  if (band.slack >= 0) r.band_slack = rel->x.segment<6>(n_ + band.slack);
+  if (relax_last && tn_block_ >= 0) {  // pinned, T-N's columns hold 0 to rounding
     const BlockPlace& tn = layout_.places()[static_cast<size_t>(tn_block_)];
     for (int i = 0; i < tn.size; ++i) {
-      const double s = std::abs(rel.x[n_ + tn.slack + i]);
+      const double s = std::abs(rel->x[n_ + tn.slack + i]);
       if (s > r.torque_slack) r.torque_slack = s, r.torque_slack_joint = i;
     }
   }
   r.outcome = CycleOutcome::Relaxed;
-  r.active_rows = rel.active_rows;
-  r.active_bounds = rel.active_bounds;
+  r.active_rows = rel->active_rows;
+  r.active_bounds = rel->active_bounds;
   return true;
 }
 

@@ -343,6 +343,9 @@ TEST(Cycle, InfeasibleQPIsRelaxedAndRecovers) {
   // lower side moved), at u where s_i < 0
   EXPECT_DOUBLE_EQ(r.band_slack.cwiseAbs().maxCoeff(), r.max_slack);
   EXPECT_DOUBLE_EQ(r.band_slack[0], r.max_slack);
+  // moving the band suffices, so the T-N rows (relaxed last) keep their bounds
+  EXPECT_EQ(r.torque_slack_joint, -1);
+  EXPECT_EQ(r.torque_slack, 0.0);
   const qp::Problem& p = ik.problem();
   for (int i = 0; i < 6; ++i) {
     const double row = p.C.row(i).dot(ik.qdd_ref()), s = r.band_slack[i];

@@ -20,7 +20,8 @@
 //               and joint limits (32)-(33) (+ look-ahead)         as simple bounds on q̈
 //
 //   if infeasible: the same QP with slack s on the rows of the relaxable blocks (the bimanual
-//   band and T-N), ρ‖s‖² added (least violation); if that fails too, or no relaxable block is active: hold,
+//   band), ρ‖s‖² added (least violation); if that is infeasible too, once more with slack on the
+//   relax-last blocks' rows as well (T-N); if that fails, or no relaxable block is active: hold,
 //   q̈ = −hold_damping q̇_ref. The cycle never throws and never emits NaN.
 //
 //   the other methods (Mode; docs/comparison.md) change only how q̈ is found:
@@ -265,6 +266,8 @@ class BimanualIK {
   CycleReport& begin_report();  // report_ with the cycle's start: d, band, margin; counters zeroed
   void build_objective(const HandTargets& desired);
   void build_constraints(CycleReport& r);  // every block into its slice; relaxable_active_
+  // the relaxed QP's slack bounds of the relax-last blocks: pinned at 0, or free
+  void pin_relax_last(bool pinned);
   // the methods' solves (core/src/ik_methods.cpp); each leaves q̈ in qdd_ref_ and returns whether
   // it found one
   Vector6d relative_task() const;   // b_rel of the relative task, at the reference
@@ -290,6 +293,7 @@ class BimanualIK {
   BimanualBand* band_ = nullptr;
   BlockLayout layout_;
   bool relaxable_active_ = false;  // this cycle
+  bool relax_last_active_ = false;  // ... of them a relax-last block
   SpringRamp spring_ramp_;  // f of (23)
   Isometry3d T_AB_ = Isometry3d::Identity();
   bool have_T_ = false;

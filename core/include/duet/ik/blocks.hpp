@@ -46,9 +46,11 @@ class TorqueSpeedBlock final : public ConstraintBlock {
   TorqueSpeedBlock(const RobotModel& model, const IKSettings& s);
   std::string_view name() const override { return "torque_speed"; }
   int size() const override { return model_.nv(); }
-  // relaxable: T-N and the joint-limit bounds, both hard, can exclude each other (the damper braking
-  // a joint harder than its torque allows); the least-violation QP then moves these rows too
+  // relaxable last: T-N and the joint-limit bounds (hard) can exclude each other (the damper braking
+  // a joint harder than its torque allows), which no move of the band mends; then these rows move
+  // too. Where moving the band suffices, the reference keeps within the torque the plant has.
   bool relaxable() const override { return true; }
+  bool relax_last() const override { return true; }
   void configure(const IKSettings& s) override;
   bool active(const CycleState& state) const override;
   void compute(const CycleState& state, BlockSlice out, CycleReport& report) override;

@@ -10,6 +10,8 @@
 //   compute()    its rows (or bounds) at the cycle's state, and its figures into the report;
 //                allocates nothing
 //   relaxable()  whether the least-violation QP may give its rows a slack column s (ρ‖s‖²)
+//   relax_last() relaxable only in a second least-violation QP, when moving the other relaxable
+//                rows alone leaves the problem infeasible (the others' slack columns stay free)
 //
 // A new block is one class (one new file) and one registration: handed to BimanualIK's constructor,
 // or one line in builtin_blocks() (core/src/ik_blocks.cpp). The IK's cycle loops over the layout
@@ -48,10 +50,12 @@ enum class BlockKind {
 
 // A block's place in the problem: rows [offset, offset + size) of C, l, u, or the bounds of the
 // variables [offset, offset + size); `slack` is its first slack column in the relaxed QP (counted
-// from the first slack variable), −1 when its rows are not relaxed.
+// from the first slack variable), −1 when its rows are not relaxed; `relax_last`: those columns are
+// pinned at 0 in the first least-violation QP.
 struct BlockPlace {
   BlockKind kind = BlockKind::Rows;
   int offset = 0, size = 0, slack = -1;
+  bool relax_last = false;
 };
 
 // The slice of a problem a block writes. For a row block C() is its rows (all columns) and
@@ -79,6 +83,7 @@ class ConstraintBlock {
   virtual BlockKind kind() const { return BlockKind::Rows; }
   virtual int size() const = 0;
   virtual bool relaxable() const { return false; }
+  virtual bool relax_last() const { return false; }  // only with relaxable()
   virtual void configure(const IKSettings& /*settings*/) {}
   virtual bool active(const CycleState& /*state*/) const { return true; }
   // Only for an active block. Never throws; allocates nothing.
