@@ -71,12 +71,14 @@ BimanualIK::BimanualIK(const RobotModel& model, const IKSettings& settings, Cons
   if (band_ == nullptr) throw std::logic_error("builtin_blocks(): the bimanual band must be the first block");
   for (size_t i = 0; i < blocks_.size(); ++i)
     if (blocks_[i]->name() == "torque_speed") tn_block_ = static_cast<int>(i);
-  const int m = layout_.rows(), ns = layout_.slack_columns();
+  const int m = layout_.rows(), ns = layout_.slack_columns(), ns1 = layout_.slack_columns_first();
   problem_.resize(n_, m);
-  relaxed_.resize(n_ + ns, m);
+  relaxed_.resize(n_ + ns1, m);
+  relaxed_last_.resize(n_ + ns, m);
   level1_.resize(n_, m);
   solver_.resize(n_, m);
-  relaxed_solver_.resize(n_ + ns, m);
+  relaxed_solver_.resize(n_ + ns1, m);
+  relaxed_last_solver_.resize(n_ + ns, m);
   level1_solver_.resize(n_, m);
   spring_ramp_.set_duration(settings_.spring_ramp);
   spring_ramp_.reset(settings_.spring_f);  // the initial state: no ramp
@@ -89,10 +91,13 @@ BimanualIK::BimanualIK(const RobotModel& model, const IKSettings& settings, Cons
   qd_ref_.setZero(n_);
   qdd_ref_.setZero(n_);
   q_home_.setZero(n_);
-  // the relaxed problem's constant parts: slack columns I on the relaxable rows, free slack bounds
+  // the relaxed problems' constant parts: slack columns I on the relaxable rows, free slack bounds
   relaxed_.C.setZero();
+  relaxed_last_.C.setZero();
   for (const BlockPlace& p : layout_.places()) {
-    if (p.slack >= 0) relaxed_.C.block(p.offset, n_ + p.slack, p.size, p.size).setIdentity();
+    if (p.slack < 0) continue;
+    relaxed_last_.C.block(p.offset, n_ + p.slack, p.size, p.size).setIdentity();
+    if (!p.relax_last) relaxed_.C.block(p.offset, n_ + p.slack, p.size, p.size).setIdentity();
   }
   apply_settings();
   // a valid state before the first reset(): mid-range of the joint limits
@@ -148,13 +153,16 @@ void BimanualIK::apply_settings() {
   kin_.exact_orientation_map = s.exact_orientation_map;
   solver_.settings = s.qp;
   relaxed_solver_.settings = s.qp;
+  relaxed_last_solver_.settings = s.qp;
   level1_solver_.settings = s.qp;
   nullspace_.damping = s.dls_damping;
   nullspace_.threshold = s.dls_threshold;
-  relaxed_.H.setZero();
-  const int ns = layout_.slack_columns();
-  relaxed_.H.block(n_, n_, ns, ns).diagonal().setConstant(s.slack_weight);
-  relaxed_.g.setZero();
+  for (qp::Problem* p : {&relaxed_, &relaxed_last_}) {
+    const int ns = p->n() - n_;
+    p->H.setZero();
+    p->H.block(n_, n_, ns, ns).diagonal().setConstant(s.slack_weight);
+    p->g.setZero();
+  }
   if (s.relative_target) {
     T_AB_ = *s.relative_target;
     have_T_ = true;
@@ -252,6 +260,7 @@ void BimanualIK::reset(const Eigen::Ref<const VectorXd>& q0) {
   set_band_spring();
   solver_.reset();
   relaxed_solver_.reset();
+  relaxed_last_solver_.reset();
   level1_solver_.reset();
   update_relative_pose();
   if (!settings_.relative_target) {
@@ -342,15 +351,6 @@ void BimanualIK::build_constraints(CycleReport& r) {
   }
 }
 
-void BimanualIK::pin_relax_last(bool pinned) {
-  const double bound = pinned ? 0.0 : qp::kInf;
-  for (const BlockPlace& p : layout_.places()) {
-    if (!p.relax_last) continue;
-    relaxed_.lb.segment(n_ + p.slack, p.size).setConstant(-bound);
-    relaxed_.ub.segment(n_ + p.slack, p.size).setConstant(bound);
-  }
-}
-
 // the report's start-of-cycle part: the reference relative pose and its band, nothing solved yet
 CycleReport& BimanualIK::begin_report() {
   CycleReport& r = report_;
@@ -395,6 +395,7 @@ const CycleReport& BimanualIK::step(const HandTargets& desired) {
     r.active_bounds = 0;
     solver_.reset();
     relaxed_solver_.reset();
+    relaxed_last_solver_.reset();
     level1_solver_.reset();
   }
 

@@ -20,9 +20,8 @@ BlockLayout::BlockLayout(const ConstraintBlocks& blocks, int nv) {
       p.offset = rows_;
       rows_ += p.size;
       if (b->relaxable()) {
-        p.slack = slack_;
         p.relax_last = b->relax_last();
-        slack_ += p.size;
+        p.slack = 0;  // numbered below
       }
     } else {
       if (b->relaxable()) throw InputError("ik constraint blocks", std::string(b->name()), "only rows can be relaxed");
@@ -31,6 +30,15 @@ BlockLayout::BlockLayout(const ConstraintBlocks& blocks, int nv) {
       if (bounds_ > nv) throw InputError("ik constraint blocks", std::string(b->name()), "bounds past the last variable");
     }
     places_.push_back(p);
+  }
+  // slack columns: the blocks relaxed first, then those relaxed last, each in registration order
+  for (const bool last : {false, true}) {
+    for (BlockPlace& p : places_) {
+      if (p.slack < 0 || p.relax_last != last) continue;
+      p.slack = slack_;
+      slack_ += p.size;
+    }
+    if (!last) slack_first_ = slack_;
   }
 }
 

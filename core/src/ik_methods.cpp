@@ -26,9 +26,22 @@ void BimanualIK::add_relative_objective() {
   problem_.g.noalias() -= WR.transpose() * b;
 }
 
+const qp::Result& BimanualIK::solve_relaxed(qp::Problem& relaxed, qp::Solver& solver, CycleReport& r) {
+  relaxed.H.topLeftCorner(n_, n_) = problem_.H;
+  relaxed.g.head(n_) = problem_.g;
+  relaxed.C.leftCols(n_) = problem_.C;
+  relaxed.l = problem_.l;
+  relaxed.u = problem_.u;
+  relaxed.lb.head(n_) = problem_.lb;
+  relaxed.ub.head(n_) = problem_.ub;
+  const qp::Result& res = solver.solve(relaxed);
+  r.iterations += res.iterations;
+  return res;
+}
+
 bool BimanualIK::solve_qp(CycleReport& r) {
-  // problem_; on failure the least-violation QP with slack s on the relaxable rows, the relax-last
-  // ones' pinned at 0; if that is infeasible, again with theirs free
+  // problem_; on failure the least-violation QP with slack s on the rows of the blocks relaxed
+  // first; if that is infeasible too, the one with slack on the relax-last blocks' rows as well
   const qp::Result& res = solver_.solve(problem_);
   r.status = res.status;
   r.iterations += res.iterations;
@@ -40,22 +53,9 @@ bool BimanualIK::solve_qp(CycleReport& r) {
     return true;
   }
   if (!relaxable_active_) return false;
-  relaxed_.H.topLeftCorner(n_, n_) = problem_.H;
-  relaxed_.g.head(n_) = problem_.g;
-  relaxed_.C.leftCols(n_) = problem_.C;
-  relaxed_.l = problem_.l;
-  relaxed_.u = problem_.u;
-  relaxed_.lb.head(n_) = problem_.lb;
-  relaxed_.ub.head(n_) = problem_.ub;
-  pin_relax_last(true);
-  const qp::Result* rel = &relaxed_solver_.solve(relaxed_);
-  r.iterations += rel->iterations;
+  const qp::Result* rel = &solve_relaxed(relaxed_, relaxed_solver_, r);
   const bool relax_last = rel->status == qp::Status::Infeasible && relax_last_active_;
-  if (relax_last) {
-    pin_relax_last(false);
-    rel = &relaxed_solver_.solve(relaxed_);
-    r.iterations += rel->iterations;
-  }
+  if (relax_last) rel = &solve_relaxed(relaxed_last_, relaxed_last_solver_, r);
   r.relaxed_status = rel->status;
   if (rel->status != qp::Status::Optimal || !rel->x.allFinite()) return false;
   qdd_ref_ = rel->x.head(n_);
@@ -64,7 +64,7 @@ bool BimanualIK::solve_qp(CycleReport& r) {
   // blocks_[0] is the band; inactive, its free rows leave their slack at 0
   const BlockPlace& band = layout_.places()[0];
   if (band.slack >= 0) r.band_slack = rel->x.segment<6>(n_ + band.slack);
-  if (relax_last && tn_block_ >= 0) {  // pinned, T-N's columns hold 0 to rounding
+  if (relax_last && tn_block_ >= 0) {
     const BlockPlace& tn = layout_.places()[static_cast<size_t>(tn_block_)];
     for (int i = 0; i < tn.size; ++i) {
       const double s = std::abs(rel->x[n_ + tn.slack + i]);

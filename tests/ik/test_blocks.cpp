@@ -103,7 +103,9 @@ TEST(ConstraintBlocks, RelaxableBlockFromOutsideGetsItsSlackColumn) {
   BimanualIK ik(m, settings, one_block(joint, 1e4, qp::kInf, true));
   ik.reset(test::home_q());
   const int n = m.nv();
-  EXPECT_EQ(ik.layout().places()[3].slack, 6 + n);  // after the band's and T-N's
+  EXPECT_EQ(ik.layout().places()[3].slack, 6);  // after the band's; T-N's, relaxed last, after it
+  EXPECT_EQ(ik.layout().places()[1].slack, 7);
+  EXPECT_EQ(ik.layout().slack_columns_first(), 7);
   EXPECT_EQ(ik.layout().slack_columns(), 7 + n);
   const CycleReport& r = ik.step(far_target(ik));
   const double ub = ik.problem().ub[joint];

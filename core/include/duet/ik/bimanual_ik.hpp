@@ -266,8 +266,9 @@ class BimanualIK {
   CycleReport& begin_report();  // report_ with the cycle's start: d, band, margin; counters zeroed
   void build_objective(const HandTargets& desired);
   void build_constraints(CycleReport& r);  // every block into its slice; relaxable_active_
-  // the relaxed QP's slack bounds of the relax-last blocks: pinned at 0, or free
-  void pin_relax_last(bool pinned);
+  // a least-violation QP (relaxed_ or relaxed_last_) from problem_, its slack columns' constant
+  // parts left as the constructor set them
+  const qp::Result& solve_relaxed(qp::Problem& relaxed, qp::Solver& solver, CycleReport& r);
   // the methods' solves (core/src/ik_methods.cpp); each leaves q̈ in qdd_ref_ and returns whether
   // it found one
   Vector6d relative_task() const;   // b_rel of the relative task, at the reference
@@ -310,9 +311,10 @@ class BimanualIK {
   Eigen::Matrix<double, 12, 1> rhs_, w1_;
   VectorXd qdd_posture_;
 
-  // QPs: rows as layout_ places them; the relaxed one has variables [q̈; s], s one per relaxable row
-  qp::Problem problem_, relaxed_;
-  qp::Solver solver_, relaxed_solver_;
+  // QPs: rows as layout_ places them; the relaxed ones have variables [q̈; s], s one per row of the
+  // blocks relaxed first (relaxed_), or of every relaxable block (relaxed_last_)
+  qp::Problem problem_, relaxed_, relaxed_last_;
+  qp::Solver solver_, relaxed_solver_, relaxed_last_solver_;
   // hierarchical's level 1 (the relative task alone, rows 0-5 free) and nullspace's closed form
   qp::Problem level1_;
   qp::Solver level1_solver_;

@@ -50,8 +50,8 @@ enum class BlockKind {
 
 // A block's place in the problem: rows [offset, offset + size) of C, l, u, or the bounds of the
 // variables [offset, offset + size); `slack` is its first slack column in the relaxed QP (counted
-// from the first slack variable), −1 when its rows are not relaxed; `relax_last`: those columns are
-// pinned at 0 in the first least-violation QP.
+// from the first slack variable), −1 when its rows are not relaxed; `relax_last`: its columns come
+// after every other block's, and only the second least-violation QP has them.
 struct BlockPlace {
   BlockKind kind = BlockKind::Rows;
   int offset = 0, size = 0, slack = -1;
@@ -94,7 +94,8 @@ using ConstraintBlocks = std::vector<std::unique_ptr<ConstraintBlock>>;
 
 // The row and bound offsets and the slack columns of a list of blocks, in their order: row blocks
 // stacked from row 0, bound blocks from variable 0 (at most nv bounds in all; the variables no block
-// bounds are free), one slack column per row of each relaxable block.
+// bounds are free), one slack column per row of each relaxable block: the relax-last blocks' after
+// the others'.
 class BlockLayout {
  public:
   BlockLayout() = default;
@@ -104,10 +105,11 @@ class BlockLayout {
   int rows() const { return rows_; }
   int bounds() const { return bounds_; }
   int slack_columns() const { return slack_; }
+  int slack_columns_first() const { return slack_first_; }  // of the blocks not relaxed last
 
  private:
   std::vector<BlockPlace> places_;
-  int rows_ = 0, bounds_ = 0, slack_ = 0;
+  int rows_ = 0, bounds_ = 0, slack_ = 0, slack_first_ = 0;
 };
 
 }  // namespace duet::ik
