@@ -398,6 +398,19 @@ TEST(Cycle, TorqueRowsThatTheJointBoundsExcludeAreRelaxedNotHeld) {
   EXPECT_EQ(worst_joint, r.torque_slack_joint);
   EXPECT_NEAR(worst, r.torque_slack, 1e-6 * std::max(1.0, r.torque_slack));
   EXPECT_DOUBLE_EQ(r.max_slack, r.torque_slack);
+
+  // the next such cycle, through both least-violation QPs, allocates nothing
+  g_allocations = 0;
+  g_counting = true;
+  Eigen::internal::set_is_malloc_allowed(false);
+  const CycleOutcome next = ik.step(circle(ik.X_ref_primary(), 0.0, 0.0)).outcome;
+  Eigen::internal::set_is_malloc_allowed(true);
+  g_counting = false;
+  EXPECT_EQ(next, CycleOutcome::Relaxed);
+  EXPECT_GE(ik.report().torque_slack_joint, 0);
+  if (DUET_COUNT_MALLOC) {
+    EXPECT_EQ(g_allocations.load(), 0);
+  }
 }
 
 TEST(Cycle, NaNTargetIsHeldNeverEmitted) {
