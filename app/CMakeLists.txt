@@ -56,7 +56,9 @@ file(GLOB DUET_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/repo
 add_library(duet_report STATIC ${DUET_REPORT_SOURCES} ${DUET_REPORT_ASSETS})
 target_include_directories(duet_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/report
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(duet_report PUBLIC duet_schema nlohmann_json::nlohmann_json PRIVATE $<BUILD_INTERFACE:duet_warnings>)
+find_package(Threads REQUIRED)  # the log's writer thread (report/csv_log.hpp)
+target_link_libraries(duet_report PUBLIC duet_schema nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE $<BUILD_INTERFACE:duet_warnings>)
 duet_without_mujoco(duet_report)
 
 file(GLOB DUET_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/*.cpp)

@@ -55,6 +55,8 @@ void add_bench_e1_commands(Commands& c) {
     const RunResult r = run_scenario(s, opt);
     fs::remove_all(opt.out_dir);
     const double loop_rtf = r.summary["realtime_factor"].get<double>();
+    // the CPU time of both of the loop's threads (control, log writer): the work, wherever it ran
+    const double loop_cpu_rtf = s.duration / r.summary["cpu_s"].get<double>();
 
     const nlohmann::json out{{"scenario", s.name},
                              {"duration_s", s.duration},
@@ -64,6 +66,8 @@ void add_bench_e1_commands(Commands& c) {
                              {"bare_mujoco_realtime_factor", bare_rtf},
                              {"closed_loop_realtime_factor", loop_rtf},
                              {"ratio", loop_rtf / bare_rtf},
+                             {"closed_loop_cpu_realtime_factor", loop_cpu_rtf},
+                             {"cpu_ratio", loop_cpu_rtf / bare_rtf},
                              {"cycle_us_median", r.summary["qp"]["cycle_us"]["median"]},
                              {"qp_solve_us_median", r.summary["qp"]["solve_us"]["median"]}};
     if (args->json) {
@@ -74,6 +78,8 @@ void add_bench_e1_commands(Commands& c) {
       std::printf("  bare MuJoCo (mj_step, zero controls)  %8.2f x real time\n", bare_rtf);
       std::printf("  duet closed loop (IK, stabilizer, log) %8.2f x real time\n", loop_rtf);
       std::printf("  ratio                                  %8.3f   (goal >= 0.8)\n", loop_rtf / bare_rtf);
+      std::printf("  closed loop in CPU time (both threads) %8.2f x real time, ratio %.3f\n", loop_cpu_rtf,
+                  loop_cpu_rtf / bare_rtf);
     }
     c.exit_code = r.exit_code == kExitOk || r.exit_code == kExitExpectFailed ? kExitOk : r.exit_code;
   });

@@ -129,6 +129,8 @@ const Figure kFigures[] = {
     {"wall_s", When::always, true, [](const RunMetrics& m) { return json(m.totals().wall_s); }},
     {"realtime_factor", When::always, true,
      [](const RunMetrics& m) { return json(m.totals().wall_s > 0 ? simulated(m) / m.totals().wall_s : 0.0); }},
+    // the loop's CPU time, every thread's: the log's writer runs beside the control thread
+    {"cpu_s", When::always, true, [](const RunMetrics& m) { return json(m.totals().cpu_s); }},
     {"tolerance", When::always, true, [](const RunMetrics& m) { return report_units(m.setup().tolerance); }},
     {"relative_error.reference.max_abs", When::always, true,
      [](const RunMetrics& m) { return report_units(m.totals().max_err_ref); }},
@@ -375,8 +377,9 @@ void RunMetrics::add_chatter(const CycleRecord& r) {
   m.tau_history = std::min(m.tau_history + 1, 2);
 }
 
-void RunMetrics::finish(double wall_s, bool interrupted, const sim::ObjectFigures* object) {
+void RunMetrics::finish(double wall_s, double cpu_s, bool interrupted, const sim::ObjectFigures* object) {
   m_.wall_s = wall_s;
+  m_.cpu_s = cpu_s;
   m_.interrupted = interrupted;
   if (object) m_.object = *object;
 }

@@ -44,8 +44,9 @@ class RunMetrics {
 
   // One cycle: its fault bits always, everything else when the cycle completed. Allocates nothing.
   void add(const CycleRecord& r);
-  // after the last cycle: the run's wall time, whether a signal stopped it, the object's last figures
-  void finish(double wall_s, bool interrupted, const sim::ObjectFigures* object);
+  // after the last cycle: the loop's wall and CPU time (every thread's), whether a signal stopped
+  // it, the object's last figures
+  void finish(double wall_s, double cpu_s, bool interrupted, const sim::ObjectFigures* object);
   // every figure of the table that exists for this run, into `summary`
   void write(nlohmann::json& summary) const;
 
@@ -82,7 +83,7 @@ class RunMetrics {
     double object_force_min = std::numeric_limits<double>::infinity(), object_force_max = 0.0;
     std::int64_t object_slack_cycles = 0;
     Vector6d spring_commanded = Vector6d::Zero();
-    double wall_s = 0.0;
+    double wall_s = 0.0, cpu_s = 0.0;
     bool interrupted = false;
     // self-collision: the smallest distance and its pair (reference, plant), the cycles with MuJoCo
     // self-contacts, the most rows the block gave

@@ -67,11 +67,20 @@ class Progress {
     if (on_) std::fprintf(stderr, "\n");
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
+  // the process's CPU time since the start, s: every thread's (the loop's and the log writer's)
+  double cpu() const { return process_cpu_s() - cpu_start_; }
 
  private:
   const Scenario& s_;
   bool on_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_ = start_;
+  double cpu_start_ = process_cpu_s();
+
+  static double process_cpu_s() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
 };
 
 std::string timestamp() {
@@ -156,13 +165,13 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     }
     progress.update(k, t, frames);
   }
-  const double wall_s = progress.end();
+  const double wall_s = progress.end(), cpu_s = progress.cpu();
   if (!log.flush() && failure.empty()) failure = "cannot write the log (disk full?)";
   log.close();
   frames.close();
 
   // ---- summary
-  metrics.finish(wall_s, g_signal != 0, loop.object() ? &loop.object()->figures() : nullptr);
+  metrics.finish(wall_s, cpu_s, g_signal != 0, loop.object() ? &loop.object()->figures() : nullptr);
   json& sm = result.summary;
   metrics.write(sm);
   frames.write_summary(sm);

@@ -196,12 +196,13 @@ TEST(RunMetrics, CountsTheBandOnlyWhileBimanualIsOn) {
     r.X_A.translation().x() = k == 0 ? 0.3 : 0.0;  // tracking error 0.3 m in one cycle of ten
     m.add(r);
   }
-  m.finish(0.5, false, nullptr);
+  m.finish(0.5, 0.6, false, nullptr);
   nlohmann::json s;
   m.write(s);
   EXPECT_EQ(figure(s, "cycles"), 10);
   EXPECT_DOUBLE_EQ(figure(s, "duration_s"), 0.1);
   EXPECT_DOUBLE_EQ(figure(s, "realtime_factor"), 0.2);
+  EXPECT_DOUBLE_EQ(figure(s, "cpu_s"), 0.6);
   EXPECT_EQ(figure(s, "samples_outside_band.reference"), 3);
   EXPECT_EQ(figure(s, "samples_outside_band.plant"), 1);
   EXPECT_DOUBLE_EQ(s["relative_error"]["reference"]["max_abs"][0].get<double>(), 0.007);
@@ -234,7 +235,7 @@ TEST(RunMetrics, TheQpFiguresComeFromSolvedCyclesAndAFailedCycleCountsOnlyItsFau
   r.fault = kFaultDropped | kFaultWeakClamp;
   r.complete = false;
   m.add(r);  // failed: its faults only
-  m.finish(1.0, true, nullptr);
+  m.finish(1.0, 1.1, true, nullptr);
   nlohmann::json s;
   m.write(s);
   EXPECT_EQ(figure(s, "cycles"), 3);
@@ -273,7 +274,7 @@ TEST(RunMetrics, WritesEveryFigureAnExpectLineMayNameWithAnObjectAndFaults) {
     r.self_collision = {d_ref[k], d_plant[k], k == 1 ? 1 : 0, k == 2 ? 0 : 1, contacts[k], rows[k], {}, {}};
     m.add(r);
   }
-  m.finish(1.0, false, &r.object);
+  m.finish(1.0, 1.1, false, &r.object);
   nlohmann::json s;
   m.write(s);
   for (const std::string& name : summary_metrics()) EXPECT_NE(find_figure(s, name), nullptr) << name;
