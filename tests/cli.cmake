@@ -160,6 +160,10 @@ set_tests_properties(cli.no_subcommand_is_bad_usage PROPERTIES WILL_FAIL TRUE)
 file(GLOB DUET_COMPARE_SCENARIOS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenarios/compare/*.yaml)
 add_test(NAME cli.validate_shipped_scenarios COMMAND duet validate ${DUET_SCENARIOS} ${DUET_COMPARE_SCENARIOS})
 
+# duet bench e1 runs and its figures agree with each other (speed is not asserted)
+add_test(NAME cli.bench_e1 COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/bench_e1.sh $<TARGET_FILE:duet>)
+set_tests_properties(cli.bench_e1 PROPERTIES TIMEOUT 300)
+
 # install/export: `cmake --install` then a separate project that finds duet with find_package
 add_test(NAME install.find_package
   COMMAND ${CMAKE_COMMAND} -E env bash -c
