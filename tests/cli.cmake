@@ -12,7 +12,7 @@ foreach(file IN LISTS DUET_SCENARIOS)
 endforeach()
 
 # The method-comparison set (scenarios/compare/, docs/comparison.md) with its own method,
-# constrained: the claims that hold. torque_speed's does not (the band is relaxed in 75 cycles,
+# constrained: the claims that hold. torque_speed's does not (the band is relaxed in 36 cycles,
 # docs/comparison.md) and is not a test; e1 is scenario.e1_tracking_constrained under another name.
 foreach(stem joint_limits reach)
   add_test(NAME scenario.compare_${stem}_constrained

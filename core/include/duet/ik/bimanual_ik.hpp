@@ -86,8 +86,9 @@ struct IKSettings {
   Vector6d W1_primary = (Vector6d() << 1, 1, 1, 0.1, 0.1, 0.1).finished();
   Vector6d W1_secondary = (Vector6d() << 1, 1, 1, 0.1, 0.1, 0.1).finished();
   double W2 = 1e-4;
-  // null-space posture (duet's addition, 0 = the paper literally): q̈_posture = Kp(q_home − q) − Kd q̇
-  double W3 = 1e-4, posture_kp = 25.0, posture_kd = 10.0;
+  // null-space posture (duet's addition, 0 = the paper literally): q̈_posture = Kp(q_home − q) − Kd q̇;
+  // at 1e-4 the arms drifted to their limits on E1's 0.45 m family (docs/fidelity.md)
+  double W3 = 1e-3, posture_kp = 25.0, posture_kd = 10.0;
   // the relative pose as a weighted task in the objective of the QP methods (0 = the paper):
   // ‖rows q̈ + drift − d̈_cmd‖²_Wrel, d̈_cmd = K ⊙ (d*_spring − d) − D ⊙ ḋ (relative_task_target)
   Vector6d W_relative = Vector6d::Zero();
