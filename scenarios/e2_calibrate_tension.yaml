@@ -23,7 +23,9 @@ ik:
   gains:
     K: [100, 100, 100, 100, 100, 100]
     D: [20, 20, 20, 20, 20, 20]
-  weights: {task: [1, 1, 1, 0.1, 0.1, 0.1], smoothing: 1.0e-4, posture: 1.0e-4}
+  # posture 1e-3, the default: at 1e-4 the arms drifted to their joint limits at the far reach, and
+  # the press at stabilizer.omega = 30 lost its boxes on the way back (docs/fidelity.md)
+  weights: {task: [1, 1, 1, 0.1, 0.1, 0.1], smoothing: 1.0e-4, posture: 1.0e-3}
   spring:
     force: [0, 0, 5, 0, 0, 0]            # N: +z pulls (tension)
     stiffness: [300, 300, 300, 100, 100, 100]   # N/m: k = k_object (rigid hands assumed)

@@ -21,9 +21,14 @@ duet_scenario_variant(e2_tension_constrained_self_collision e2_tension_constrain
 
 # E2's k is the calibration's at the stabilizer it runs with (docs/fidelity.md, "E2 and the
 # stabilizer's stiffness"): at stabilizer.omega = 30 the shipped k (calibrated at 100) gives 2.2 of
-# 5 N; calibrated again at 30, the tension run keeps its claims
-add_test(NAME scenario.e2_tension_constrained_omega_30_recalibrated
-  COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/recalibrate.sh $<TARGET_FILE:duet>
-          ${CMAKE_SOURCE_DIR}/scenarios/e2_calibrate_tension.yaml ${CMAKE_SOURCE_DIR}/scenarios/e2_tension_constrained.yaml
-          ${DUET_SCENARIO_RUNS}/e2_tension_constrained_omega_30_recalibrated 30)
-set_tests_properties(scenario.e2_tension_constrained_omega_30_recalibrated PROPERTIES LABELS "scenario;slow" TIMEOUT 1800)
+# 5 N; calibrated again at each ω, tension and press keep their claims
+foreach(kind IN ITEMS tension press)
+  foreach(omega IN ITEMS 30 50 70 150)
+    set(name e2_${kind}_constrained_omega_${omega}_recalibrated)
+    add_test(NAME scenario.${name}
+      COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/recalibrate.sh $<TARGET_FILE:duet>
+              ${CMAKE_SOURCE_DIR}/scenarios/e2_calibrate_${kind}.yaml ${CMAKE_SOURCE_DIR}/scenarios/e2_${kind}_constrained.yaml
+              ${DUET_SCENARIO_RUNS}/${name} ${omega})
+    set_tests_properties(scenario.${name} PROPERTIES LABELS "scenario;slow" TIMEOUT 1800)
+  endforeach()
+endforeach()
