@@ -19,6 +19,11 @@ duet_scenario_variant(e2_press_constrained_self_collision e2_press_constrained.y
 duet_scenario_variant(e2_tension_constrained_self_collision e2_tension_constrained.yaml
                       ik.self_collision.enabled=true plant.self_contacts=true)
 
+# E2 with the balance rows (docs/fidelity.md, "Not yet kept at the plant"): they never bind there,
+# the claims hold
+duet_scenario_variant(e2_press_constrained_balance e2_press_constrained.yaml ik.balance.enabled=true)
+duet_scenario_variant(e2_tension_constrained_balance e2_tension_constrained.yaml ik.balance.enabled=true)
+
 # E2's k is the calibration's at the stabilizer it runs with (docs/fidelity.md, "E2 and the
 # stabilizer's stiffness"): at stabilizer.omega = 30 the shipped k (calibrated at 100) gives 2.2 of
 # 5 N; calibrated again at each ω, tension and press keep their claims
