@@ -12,7 +12,6 @@ namespace duet::app {
 
 void CsvLog::open(const std::string& path, const std::vector<std::string>& columns) {
   close();
-  path_ = path;
   file_ = std::fopen(path.c_str(), "w");
   if (!file_) throw RuntimeFailure("cannot write the log " + path);
   std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);

@@ -1,9 +1,9 @@
 #pragma once
 // The per-cycle log's CSV writer. The control cycle only copies its row's numbers into a block
 // sized at open(); a writer thread formats full blocks (std::to_chars, 9 significant digits) and
-// writes them through a large stdio buffer. Formatting a row of 97 numbers takes about 5 µs, as
-// long as the rest of the cycle's own work, so the control thread does none of it and no I/O: the
-// way a robot's 1 kHz loop logs. Nothing is allocated per row; the writer allocates nothing either.
+// writes them through a large stdio buffer. Formatting E1's row of 97 numbers takes about 5.4 µs,
+// as long as the IK's whole cycle (docs/fidelity.md, "The default step"), so the control thread
+// does none of it and no I/O: the way a robot's 1 kHz loop logs. Nothing is allocated per row; the writer allocates nothing either.
 //
 // When the writer falls behind by every block, end_row() waits for one to come free: no row is
 // dropped. flush() hands over the partial block and returns once everything is on disk (the end
@@ -96,7 +96,6 @@ class CsvLog {
   bool write_raw(const char* p, std::size_t n);
 
   std::FILE* file_ = nullptr;
-  std::string path_;
   int columns_ = 0;
   int cell_ = 0;
   std::array<Block, kBlocks> blocks_;
@@ -107,7 +106,7 @@ class CsvLog {
   std::condition_variable to_writer_, to_producer_;
   Queue full_, free_;  // guarded by mutex_
   long flush_asked_ = 0, flush_done_ = 0;
-  bool writing_ = false, stop_ = false;
+  bool stop_ = false;
   std::atomic<bool> failed_{false};
   std::thread thread_;
 };

@@ -165,8 +165,10 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     }
     progress.update(k, t, frames);
   }
+  // the times count the log's last rows too: flush() waits for the writer to put them on disk
+  const bool log_written = log.flush();
   const double wall_s = progress.end(), cpu_s = progress.cpu();
-  if (!log.flush() && failure.empty()) failure = "cannot write the log (disk full?)";
+  if (!log_written && failure.empty()) failure = "cannot write the log (disk full?)";
   log.close();
   frames.close();
 
