@@ -154,6 +154,16 @@ duet_scenario_variant(e1_constrained_weak_shoulder e1_tracking_constrained.yaml
   "expect.2=faults.weak_actuator_clamped_cycles > 0"
   "expect.5=interrupted == 0")
 
+# every shipped scenario at a plant step of 0.1 ms keeps its own expect: lines (docs/fidelity.md, "In
+# CTest"): those fidelity.convergence_* does not run; compare/torque_speed's claim fails at every
+# step (docs/comparison.md) and is not a test
+foreach(file IN ITEMS e2_calibrate_tension.yaml e2_calibrate_press.yaml e3_self_collision_off.yaml
+                      e3_self_collision_on.yaml compare/joint_limits.yaml compare/reach.yaml compare/e1.yaml)
+  string(REPLACE "/" "_" stem ${file})
+  string(REPLACE ".yaml" "" stem ${stem})
+  duet_scenario_variant(${stem}_plant_01ms ${file} control.substeps=10)
+endforeach()
+
 # the command line itself
 add_test(NAME cli.no_subcommand_is_bad_usage COMMAND duet)
 set_tests_properties(cli.no_subcommand_is_bad_usage PROPERTIES WILL_FAIL TRUE)
